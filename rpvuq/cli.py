@@ -389,8 +389,18 @@ def _stop(signum, _frame):
     raise _Stopped(signum)
 
 
+class _Parser(argparse.ArgumentParser):
+    """An argument parser whose errors are one line, like every other rpvuq error."""
+
+    def error(self, message: str):
+        command = self.prog.removeprefix(_PROG).strip()
+        where = f"{command}: " if command else ""
+        _error(f"{where}{message} (see '{self.prog} --help')")
+        raise SystemExit(EXIT_BAD_INPUT)
+
+
 def _parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(
+    parser = _Parser(
         prog=_PROG,
         description="Launch dynamics of a remotely piloted air vehicle on a flexible launcher.",
     )
@@ -453,7 +463,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser = _parser()
     try:
         args = parser.parse_args(argv)
-    except SystemExit as exc:  # argparse has printed usage and its message (or --help)
+    except SystemExit as exc:  # an argument error (one line printed) or --help/--version
         return exc.code if isinstance(exc.code, int) else EXIT_BAD_INPUT
     previous = {sig: signal.signal(sig, _stop) for sig in (signal.SIGTERM, signal.SIGHUP)}
     try:

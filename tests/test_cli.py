@@ -86,11 +86,19 @@ def test_check_reports_bad_cases_on_one_line(tmp_path, capsys, replace, expected
 def test_missing_case_file_and_argument_errors(tmp_path, capsys):
     assert main(["check", str(tmp_path / "absent.toml")]) == EXIT_BAD_INPUT
     assert "absent.toml: case file not found" in one_error_line(capsys.readouterr().err)
+    # Argument errors are one line too, naming the command and where its help is.
     assert main([]) == EXIT_BAD_INPUT
-    assert "Traceback" not in capsys.readouterr().err
+    assert "(see 'rpvuq --help')" in one_error_line(capsys.readouterr().err)
     assert main(["simulate", str(DEFAULT_CASE)]) == EXIT_BAD_INPUT
+    assert "invalid choice: 'simulate'" in one_error_line(capsys.readouterr().err)
     assert main(["modes", str(DEFAULT_CASE), "-n", "two"]) == EXIT_BAD_INPUT
-    assert "invalid int value" in capsys.readouterr().err
+    line = one_error_line(capsys.readouterr().err)
+    assert "modes: argument -n/--n-modes: invalid int value" in line
+    assert line.endswith("(see 'rpvuq modes --help')")
+    assert main(["run"]) == EXIT_BAD_INPUT
+    assert "run: the following arguments are required: CASE.toml" in one_error_line(
+        capsys.readouterr().err
+    )
     assert main(["--version"]) == EXIT_OK
 
 
