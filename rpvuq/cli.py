@@ -21,6 +21,7 @@ print one line ``rpvuq: error: ...`` on stderr, without a traceback.
 """
 
 import argparse
+import itertools
 import signal
 import sys
 import time
@@ -138,6 +139,54 @@ def _print_case_modes(name: str, ds) -> None:
     )
 
 
+def _peak_tables(peak, title: str, which=None) -> list[str]:
+    """Tables of ``peak(source, location)`` in g, one per combination of any other (swept)
+    dimensions; ``which`` (same dimensions) adds the label that gave each cell."""
+    scale = GRAVITY if peak.attrs.get("units") == "m/s^2" else 1.0  # tables in g
+    unit = "g" if scale == GRAVITY else peak.attrs.get("units", "")
+    others = [d for d in peak.dims if d not in ("source", "location")]
+    lines = []
+    for combo in itertools.product(*(range(peak.sizes[d]) for d in others)):
+        where = dict(zip(others, combo, strict=True))
+        cells = peak.isel(where).transpose("source", "location")
+        labels = None if which is None else which.isel(where).transpose("source", "location")
+        swept = ", ".join(f"{d} = {peak[d].values[i]}" for d, i in where.items())
+        locations = list(cells["location"].values)
+        head = f"{title} [{unit}]" + (f" at {swept}" if swept else "")
+        lines.append(f"{head}: " + ", ".join(locations))
+        width = max(len(str(s)) for s in cells["source"].values)
+        for source in cells["source"].values:
+            row = cells.sel(source=source).values
+            texts = [f"{val / scale:6.3g}" for val in row]
+            if labels is not None:
+                texts = [
+                    f"{t} ({lab})"
+                    for t, lab in zip(texts, labels.sel(source=source).values, strict=True)
+                ]
+            lines.append(f"  {source:<{width}}  " + "  ".join(texts))
+    return lines
+
+
+def _summary_lines(ds) -> list[str]:
+    """The summary lines of a result: :func:`_peak_lines` of a run, or of each run of a sweep
+    (its dimensions carry a ``case_key``) followed by the sweep's envelopes."""
+    swept = [d for d in ds.dims if d in ds.coords and "case_key" in ds[d].attrs]
+    if not swept:
+        return _peak_lines(ds)
+    runs = ds.drop_vars([name for name in ds.data_vars if "_envelope" in name])
+    lines = []
+    for combo in itertools.product(*(range(ds.sizes[d]) for d in swept)):
+        where = dict(zip(swept, combo, strict=True))
+        lines.append(", ".join(f"{d} = {ds[d].values[i]}" for d, i in where.items()) + ":")
+        lines += [f"  {line}" for line in _peak_lines(runs.isel(where))]
+    for name in ds.data_vars:
+        if name.startswith("peak_acceleration_envelope_"):
+            over = name.removeprefix("peak_acceleration_envelope_")
+            title = f"envelope over {over} (the {over} that gave it)"
+            lines += _peak_tables(ds["peak_acceleration_envelope"], title, which=ds[name])
+    return lines
+
+
 def _peak_lines(ds) -> list[str]:
     """A few summary lines of a run's Dataset (whichever of the known variables it holds)."""
     lines = []
@@ -145,7 +194,7 @@ def _peak_lines(ds) -> list[str]:
         deflection = ds["midspan_deflection"]
         values = np.asarray(deflection.values, dtype=float)
         time = np.asarray(deflection["time"].values, dtype=float)
-        low, high = int(np.argmin(values)), int(np.argmax(values))
+        low, high = int(np.nanargmin(values)), int(np.nanargmax(values))
         unit = deflection.attrs.get("units", "")
         lines.append(
             f"mid-span deflection: min {values[low]:.6g} {unit} at t = {time[low]:.4g} s, "
@@ -163,15 +212,7 @@ def _peak_lines(ds) -> list[str]:
                 text = f"peak {np.nanmax(np.abs(values)):.6g} {unit}"
             lines.append(f"vehicle {index} {label}: {text}")
     if "peak_acceleration" in ds and {"source", "location"} <= set(ds["peak_acceleration"].dims):
-        peak = ds["peak_acceleration"].transpose("source", "location")
-        scale = GRAVITY if peak.attrs.get("units") == "m/s^2" else 1.0  # tables in g
-        unit = "g" if scale == GRAVITY else peak.attrs.get("units", "")
-        locations = list(peak["location"].values)
-        lines.append(f"peak |z acceleration| [{unit}]: " + ", ".join(locations))
-        width = max(len(str(s)) for s in peak["source"].values)
-        for source in peak["source"].values:
-            values = "  ".join(f"{val / scale:6.3g}" for val in peak.sel(source=source).values)
-            lines.append(f"  {source:<{width}}  {values}")
+        lines += _peak_tables(ds["peak_acceleration"], "peak |z acceleration|")
     if "iteration" in ds.sizes:
         lines.append(f"iterative coupling: {ds.sizes['iteration']} iterations")
     if "segment_ST" in ds:
@@ -345,7 +386,7 @@ def _cmd_run(args) -> int:
         span = float(ds["time"].values[-1] - ds["time"].values[0])
         simulated = f", {span:.4g} s simulated"
     print(f"{case.name}: {case.kind}{simulated}")
-    for line in _peak_lines(ds):
+    for line in _summary_lines(ds):
         print(f"  {line}")
     print(f"wrote {output}")
     return EXIT_OK

@@ -18,7 +18,8 @@ Rules common to every kind
 
 Modules: :mod:`~rpvuq.config.rules` (the table reader; the value rules are
 :mod:`rpvuq.checks`), :mod:`~rpvuq.config.cases` (registry, reading a file),
-:mod:`~rpvuq.config.beam` (``beam_moving_load``), :mod:`~rpvuq.config.launch` (``launch``).
+:mod:`~rpvuq.config.beam` (``beam_moving_load``), :mod:`~rpvuq.config.launch` (``launch``),
+:mod:`~rpvuq.config.sweep` (``sweep``).
 
 Case objects are frozen dataclasses. Build them through :func:`load_case` or :func:`parse_case`
 (their constructors do not validate); derive a validated variant with
@@ -69,6 +70,7 @@ from rpvuq.config.launch import (
 from rpvuq.config.maintenance import MaintenanceCase, WhatIf
 from rpvuq.config.rules import MAX_TIME_STEPS, MAX_WORKING_BYTES
 from rpvuq.config.sensitivity import SensitivityCase, UncertainInput
+from rpvuq.config.sweep import MAX_SWEEP_RUNS, SweepCase
 
 __all__ = [  # noqa: RUF022 (grouped)
     # reading cases
@@ -116,4 +118,7 @@ __all__ = [  # noqa: RUF022 (grouped)
     "SensitivityCase",
     "WhatIf",
     "UncertainInput",
+    # sweeps
+    "MAX_SWEEP_RUNS",
+    "SweepCase",
 ]

@@ -239,12 +239,15 @@ def load_case(path: str | Path, *, allow_external_files: bool = False):
         raise ConfigError(f"{path}: {exc}") from None
 
 
-_BASE_FILE = Text(re.compile(r".+"), "a launch case file relative to this file")
+_BASE_FILE = Text(re.compile(r".+"), "a case file relative to this file")
 
 
-def read_base_case(data: Mapping, base_dir: Path, info: CaseInfo, kind: str = "launch"):
+def read_base_case(
+    data: Mapping, base_dir: Path, info: CaseInfo, kind: str | tuple[str, ...] = "launch"
+):
     """``(case, path)`` of the ``[base] case = "FILE"`` a study case stands on: read and
-    validated as a case file (relative to ``base_dir``, under the same file rules), of ``kind``.
+    validated as a case file (relative to ``base_dir``, under the same file rules), of ``kind``
+    (or of one of the kinds of a tuple).
     """
     table = read_table(required_table(data, "base"), "base", {"case": (_BASE_FILE, REQUIRED)})
     path = case_file(table["case"], base_dir, "base.case", info)
@@ -252,8 +255,12 @@ def read_base_case(data: Mapping, base_dir: Path, info: CaseInfo, kind: str = "l
         base = load_case(path, allow_external_files=info.allow_external_files)
     except ConfigError as exc:
         raise ConfigError(f"base.case: {exc}") from None
-    if base.kind != kind:
-        raise ConfigError(f"base.case = {table['case']!r}: a {base.kind!r} case; expected {kind!r}")
+    kinds = (kind,) if isinstance(kind, str) else tuple(kind)
+    if base.kind not in kinds:
+        raise ConfigError(
+            f"base.case = {table['case']!r}: a {base.kind!r} case; expected "
+            + " or ".join(map(repr, kinds))
+        )
     return base, path
 
 

@@ -8,6 +8,10 @@ coordinate's ``case_key`` attribute. Variables over dimensions whose coordinates
 runs (``time`` of launches at different exit velocities, ``iteration``) are aligned on the union
 of their coordinates, NaN where a run has no value; attributes that differ between runs are
 dropped from the stacked Dataset (each run's own attributes are in ``run_attrs``).
+
+:func:`envelope` takes the worst case over a swept dimension (the study's way of handling
+unknown wheel contact: run every scenario, keep the maximum). The ``sweep`` case kind
+(:class:`rpvuq.config.SweepCase`) is both in a file; its study is registered here.
 """
 
 import itertools
@@ -19,9 +23,27 @@ import xarray as xr
 
 from rpvuq.checks import bad_type
 from rpvuq.errors import ConfigError
-from rpvuq.study.registry import provenance, run_case
+from rpvuq.study.registry import (
+    case_modes,
+    check_case,
+    provenance,
+    register_study,
+    run_case,
+)
 
-__all__ = ["sweep", "sweep_dimension"]
+__all__ = ["ENVELOPE_VARIABLES", "envelope", "sweep", "sweep_dimension"]
+
+#: Variables an envelope takes the maximum of (those a run holds): peaks, RMS and spectra.
+ENVELOPE_VARIABLES = (
+    "peak_acceleration",
+    "combined_peak_acceleration",
+    "rms_acceleration",
+    "combined_rms_acceleration",
+    "srs",
+    "combined_srs",
+    "maximax_psd",
+    "combined_maximax_psd",
+)
 
 
 def sweep_dimension(key: str) -> str:
@@ -89,3 +111,71 @@ def sweep(case, values: Mapping[str, Sequence]) -> xr.Dataset:
     for dim, key in zip(dims, keys, strict=True):
         stacked[dim].attrs.update({"case_key": key, "long_name": f"swept {key}"})
     return stacked.assign_attrs(provenance(case))
+
+
+def envelope(ds: xr.Dataset, dim: str) -> xr.Dataset:
+    """The maximum over the swept dimension ``dim`` of every :data:`ENVELOPE_VARIABLES` entry.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        A sweep's Dataset with the dimension ``dim``.
+    dim : str
+        The swept dimension (e.g. ``scenario``).
+
+    Returns
+    -------
+    xarray.Dataset
+        For each variable ``v`` present: ``v_envelope`` (its maximum over ``dim``, same units)
+        and ``v_envelope_<dim>`` (the ``dim`` label that gave it; the first of equal maxima).
+        NaN entries (a run without that value) are skipped; all-NaN stays NaN with label "".
+    """
+    if not isinstance(ds, xr.Dataset) or dim not in ds.dims:
+        raise bad_type("dim", dim, "a dimension of the sweep Dataset")
+    out = xr.Dataset()
+    labels = np.asarray(ds[dim].values)
+    for name in ENVELOPE_VARIABLES:
+        if name not in ds or dim not in ds[name].dims:
+            continue
+        variable = ds[name]
+        values = np.moveaxis(np.asarray(variable.values, dtype=float), variable.dims.index(dim), 0)
+        dims = tuple(d for d in variable.dims if d != dim)
+        finite = ~np.isnan(values)
+        best = np.where(finite, values, -np.inf).argmax(axis=0)
+        worst = np.take_along_axis(values, best[None], axis=0)[0]
+        which = np.where(finite.any(axis=0), labels.astype(str)[best], "")
+        what = variable.attrs.get("long_name", name)
+        out[f"{name}_envelope"] = (
+            dims,
+            worst,
+            {**variable.attrs, "long_name": f"{what}, maximum over {dim}"},
+        )
+        out[f"{name}_envelope_{dim}"] = (
+            dims,
+            which.astype(str),
+            {"units": "1", "long_name": f"{dim} that gave the maximum {what}"},
+        )
+    return out.assign_coords({d: ds[d] for d in out.dims if d in ds.coords})
+
+
+def _run_sweep_case(case) -> xr.Dataset:
+    ds = sweep(case.base, case.grid())
+    for key in case.envelope:
+        ds = ds.merge(envelope(ds, sweep_dimension(key)))
+    return ds
+
+
+def _check_sweep_case(case) -> None:
+    """Every variant of the grid validated, and the base case's own checks."""
+    keys = list(case.values)
+    for combo in itertools.product(*case.grid().values()):
+        case.base.with_values(dict(zip(keys, combo, strict=True)))
+    check_case(case.base)
+
+
+register_study(
+    "sweep",
+    run=_run_sweep_case,
+    modes=lambda case, n_modes=None: case_modes(case.base, n_modes),
+    check=_check_sweep_case,
+)

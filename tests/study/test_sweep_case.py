@@ -1,0 +1,159 @@
+"""The ``sweep`` case kind: a base case over a grid of key values, with envelopes.
+
+References: the envelope over contact scenarios equals the one
+:func:`rpvuq.study.launch.run_scenario_study` computes on its own (a second method, bit for
+bit); :func:`rpvuq.study.sweep.envelope` equals numpy's maximum over the axis on random
+arrays with NaN holes (hypothesis); the sweep case runs from the command line.
+"""
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+import xarray as xr
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from hypothesis.extra.numpy import arrays
+
+from rpvuq.cli import EXIT_BAD_INPUT, EXIT_OK, main
+from rpvuq.config import MAX_SWEEP_RUNS, SweepCase, load_case
+from rpvuq.errors import ConfigError
+from rpvuq.study import launch, run_case
+from rpvuq.study.sweep import envelope
+from rpvuq.vsi.toy_bodies import toy_launcher, toy_vehicle
+
+BEAM_CASE = (
+    Path(__file__).resolve().parents[2]
+    / "experiments"
+    / "beam"
+    / "simply_supported_moving_force.toml"
+)
+
+TOY_LAUNCH = """
+[case]
+kind = "launch"
+name = "toy"
+[rails]
+kind = "sine"
+amplitude = 1e-3
+wavelength = 1.5
+[contact]
+stiffness = 2e7
+[solver]
+time_step = 2e-3
+vehicle_modes = 10
+launcher_modes = 6
+tolerance = 1e-5
+"""
+
+
+def _write(folder: Path, name: str, text: str) -> Path:
+    path = folder / name
+    path.write_text(text)
+    return path
+
+
+@pytest.fixture
+def toy_models(monkeypatch):
+    bodies = {"launcher": toy_launcher(), "vehicle": toy_vehicle()}
+    monkeypatch.setattr(
+        launch, "load_model", lambda name: bodies["launcher" if name == "launcher" else "vehicle"]
+    )
+
+
+def test_scenario_envelope_equals_the_scenario_study(tmp_path, toy_models):
+    _write(tmp_path, "toy.toml", TOY_LAUNCH)
+    sweep_file = _write(
+        tmp_path,
+        "scenarios.toml",
+        '[case]\nkind = "sweep"\nname = "scenarios"\n[base]\ncase = "toy.toml"\n'
+        '[values]\n"contact.scenario" = ["running_only", "all_wheels"]\n'
+        '[envelope]\nover = ["contact.scenario"]\n',
+    )
+    case = load_case(sweep_file)
+    assert isinstance(case, SweepCase) and case.runs == 2
+    ds = run_case(case)
+    study = launch.run_scenario_study(case.base, scenarios=("running_only", "all_wheels"))
+    np.testing.assert_array_equal(
+        ds["peak_acceleration_envelope"].transpose("source", "location").values,
+        study["envelope"].transpose("source", "location").values,
+    )
+    np.testing.assert_array_equal(
+        ds["peak_acceleration_envelope_scenario"].transpose("source", "location").values,
+        study["envelope_scenario"].transpose("source", "location").values,
+    )
+    assert ds["scenario"].attrs["case_key"] == "contact.scenario"
+    assert ds.attrs["case_kind"] == "sweep"
+
+
+def test_a_beam_sweep_runs_from_the_command_line(tmp_path, capsys):
+    base = BEAM_CASE.read_text()
+    _write(tmp_path, "beam.toml", base)
+    sweep_file = _write(
+        tmp_path,
+        "speeds.toml",
+        '[case]\nkind = "sweep"\nname = "speeds"\n[base]\ncase = "beam.toml"\n'
+        '[values]\n"motion.speed" = [40.0, 50.0]\n',
+    )
+    out = tmp_path / "speeds.nc"
+    assert main(["run", str(sweep_file), "-o", str(out), "-q"]) == EXIT_OK
+    printed = capsys.readouterr().out
+    assert "speed = 40.0:" in printed and "speed = 50.0:" in printed
+    with xr.open_dataset(out) as ds:
+        one = run_case(load_case(tmp_path / "beam.toml").with_values({"motion.speed": 50.0}))
+        cell = ds["midspan_deflection"].sel(speed=50.0).sel(time=one["time"])
+        np.testing.assert_array_equal(cell.values, one["midspan_deflection"].values)
+
+
+@pytest.mark.parametrize(
+    ("tables", "message"),
+    [
+        ('[values]\n"motion.speed" = [40.0, -1.0]\n', r'values\."motion\.speed"\[1\] = -1\.0'),
+        ('[values]\n"motion.sped" = [40.0]\n', r"motion\.sped: unknown key"),
+        ('[values]\n"motion.speed" = []\n', "non-empty array"),
+        ('[values]\n"motion.speed" = [40.0, 40.0]\n', "given twice"),
+        ("[values]\nspeed = [40.0]\n", "a dotted case key"),
+        (
+            '[values]\n"motion.speed" = [40.0]\n[envelope]\nover = ["beam.length"]\n',
+            r"envelope\.over\[0\] = 'beam\.length': not a swept key",
+        ),
+        (
+            '[values]\n"motion.speed" = ['
+            + ", ".join(str(40.0 + k) for k in range(MAX_SWEEP_RUNS + 1))
+            + "]\n",
+            f"at most {MAX_SWEEP_RUNS}",
+        ),
+    ],
+)
+def test_bad_sweep_cases_are_refused_naming_the_key(tmp_path, capsys, tables, message):
+    _write(tmp_path, "beam.toml", BEAM_CASE.read_text())
+    text = '[case]\nkind = "sweep"\nname = "s"\n[base]\ncase = "beam.toml"\n' + tables
+    path = _write(tmp_path, "s.toml", text)
+    with pytest.raises(ConfigError, match=message):
+        load_case(path)
+    assert main(["check", str(path)]) == EXIT_BAD_INPUT
+    assert "Traceback" not in capsys.readouterr().err
+
+
+@settings(max_examples=40, deadline=None)
+@given(
+    arrays(np.float64, (3, 2, 4), elements=st.floats(-1e6, 1e6) | st.just(np.nan)),
+)
+def test_envelope_is_the_maximum_over_the_swept_dimension(values):
+    ds = xr.Dataset(
+        {"peak_acceleration": (("scenario", "source", "location"), values, {"units": "m/s^2"})},
+        coords={"scenario": ["a", "b", "c"]},
+    )
+    env = envelope(ds, "scenario")
+    expected = np.where(
+        np.isnan(values).all(axis=0), np.nan, np.nanmax(np.nan_to_num(values, nan=-np.inf), axis=0)
+    )
+    np.testing.assert_array_equal(env["peak_acceleration_envelope"].values, expected)
+    which = env["peak_acceleration_envelope_scenario"].values
+    for index in np.ndindex(which.shape):
+        if np.isnan(expected[index]):
+            assert which[index] == ""
+        else:
+            row = ["a", "b", "c"].index(which[index])
+            assert values[(row, *index)] == expected[index]
+    assert env["peak_acceleration_envelope"].attrs["units"] == "m/s^2"
