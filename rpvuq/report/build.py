@@ -1,11 +1,11 @@
 """Build the report of a result Dataset and write it to a file, atomically.
 
 :func:`build_report` asks every section module for the sections the Dataset's variables allow
-(:data:`SECTION_BUILDERS`, in page order: launch, beam, modes, sensitivity, maintenance), puts the
-case summary first and the inputs, versions and the Dataset's contents last, and returns one
-HTML document. A Dataset of a kind no module knows still gets the summary, inputs, versions and
-contents; a Dataset with the attr ``synthetic`` set (to 1 or a sentence) carries a banner saying
-its numbers are made up.
+(:data:`SECTION_BUILDERS`, in page order: launch, beam, modes, sensitivity, maintenance; a sweep's
+runs side by side instead, :mod:`rpvuq.report.sweep`), puts the case summary first and the
+inputs, versions and the Dataset's contents last, and returns one HTML document. A Dataset of a
+kind no module knows still gets the summary, inputs, versions and contents; a Dataset with the
+attr ``synthetic`` set (to 1 or a sentence) carries a banner saying its numbers are made up.
 
 :func:`write_report` writes that document like :func:`rpvuq.io.write_dataset` writes a Dataset:
 the path is checked first (:func:`rpvuq.files.check_output_path`: never onto a directory, device,
@@ -36,6 +36,7 @@ from rpvuq.report.provenance import (
     versions_section,
 )
 from rpvuq.report.sensitivity import sensitivity_sections
+from rpvuq.report.sweep import is_sweep, sweep_sections
 
 __all__ = ["SECTION_BUILDERS", "build_report", "write_report"]
 
@@ -99,8 +100,9 @@ def build_report(ds: xr.Dataset, *, title: str | None = None, dpi: float = DPI) 
     if isinstance(dpi, bool) or not isinstance(dpi, (int, float)) or not 20 <= dpi <= 600:
         raise ConfigError(f"dpi = {dpi!r}: expected a number in [20, 600]")
     title = title if title is not None and title.strip() else _title(ds)
+    builders = (sweep_sections,) if is_sweep(ds) else SECTION_BUILDERS  # runs side by side
     with style():
-        found = [s for builder in SECTION_BUILDERS for s in builder(ds, dpi)]
+        found = [s for builder in builders for s in builder(ds, dpi)]
     summary = summary_section(ds)
     banner = _synthetic_banner(ds)
     if banner is not None:
