@@ -250,7 +250,8 @@ CASES = [(doc, body) for doc, blocks in BLOCKS.items() for lang, body in blocks 
 @pytest.mark.parametrize(("doc", "body"), CASES, ids=[f"{d}:{k}" for k, (d, _) in enumerate(CASES)])
 def test_case_file_blocks_are_valid_cases(doc, body):
     data = tomllib.loads(body)
-    folder = {"launch": "launch", "beam_moving_load": "beam"}[data["case"]["kind"]]
+    # a trimmed block is read from the folder its relative files live in
+    folder = {"launch": "launch", "beam_moving_load": "beam", "sweep": ""}[data["case"]["kind"]]
     case = parse_case(data, base_dir=ROOT / "experiments" / folder)
     assert case.kind == data["case"]["kind"]
 
