@@ -25,8 +25,12 @@ evaluated by one inverse real FFT per sample and channel.
 The factor ``L_k`` is the (lower-triangular) Cholesky factor where ``G`` is positive definite —
 so that channel 0 is built from one random vector component only and, with random phases, has
 exactly its target spectrum in every realisation — and ``V √Λ`` from the eigen-decomposition
-``G = V Λ Vᴴ`` (round-off eigenvalues clipped to 0) where it is only semi-definite (fully
-coherent channels, zero rows).
+``G = V Λ Vᴴ`` (eigenvalues below ``16 n eps λ_max``, round-off, set to 0) where it is only
+semi-definite (fully coherent channels, zero rows).
+
+The bin averages are integrals of the interpolant bin by bin (not differences of its cumulative
+integral), so that a bin where the target is tiny beside its peak, or exactly zero, keeps its
+own value to round-off and stays positive semi-definite: no floor is needed.
 """
 
 import numpy as np
@@ -63,7 +67,10 @@ def psd_factor(psd):
     scale = np.max(np.abs(lam), axis=1, keepdims=True, initial=0.0)
     if np.any(lam < -1e-8 * scale - 1e-300):
         raise ConfigError("psd must be positive semi-definite at every frequency")
-    root = vec * np.sqrt(np.clip(lam, 0.0, None))[:, None, :]
+    # eigenvalues at the decomposition's round-off (~ n eps λ_max) are zeros: kept, their
+    # √eps-sized columns would add cross terms of ~1e-8 λ_max to a rank-deficient realisation
+    noise = 16.0 * g.shape[1] * np.finfo(float).eps * scale
+    root = vec * np.sqrt(np.where(lam > noise, lam, 0.0))[:, None, :]
     definite = lam[:, 0] > 1e-10 * scale[:, 0]
     if np.any(definite):
         root[definite] = np.linalg.cholesky(g[definite])
@@ -82,10 +89,33 @@ def _cumulative(f, g, x):
     return c[:, i] + g[:, i] * h + 0.5 * slope * h**2
 
 
+def _interpolate(f, g, x):
+    """The piecewise-linear interpolant of g (n, n_f) at x (m,) inside [f[0], f[-1]], as the
+    convex combination ``(1 − t) g_i + t g_{i+1}`` (positive semi-definite where g is)."""
+    i = np.clip(np.searchsorted(f, x, side="right") - 1, 0, f.size - 2)
+    t = np.clip((x - f[i]) / (f[i + 1] - f[i]), 0.0, 1.0)
+    return (1.0 - t) * g[:, i] + t * g[:, i + 1]
+
+
 def _bin_average(f, g, edges):
-    """Mean of the piecewise-linear target over each bin [edges[k], edges[k+1]]."""
-    c = _cumulative(f, g, edges)
-    return np.diff(c, axis=1) / np.diff(edges)
+    """Mean of the piecewise-linear target (zero outside [f[0], f[-1]]) over each bin
+    [edges[k], edges[k+1]], exactly, bin by bin.
+
+    Each bin's integral is the sum of the trapezoids of the interpolant's pieces inside it (the
+    bin cut at the target's frequencies), so that it carries the round-off of its own magnitude
+    only, and each piece, a convex combination of two target values, is positive semi-definite
+    where the target is. (A difference of the cumulative integral, as in :func:`_cumulative`,
+    carries the round-off of all the variance below the bin: zero, negative or non-definite
+    values in bins where the target is tiny beside its peak.)
+    """
+    inner = f[(f > edges[0]) & (f < edges[-1])]
+    x = np.union1d(edges, inner)
+    mid = 0.5 * (x[1:] + x[:-1])
+    inside = (mid >= f[0]) & (mid <= f[-1])  # f[0], f[-1] are breakpoints where they matter
+    values = _interpolate(f, g, x)
+    piece = np.where(inside, 0.5 * (values[:, 1:] + values[:, :-1]) * np.diff(x), 0.0)
+    start = np.searchsorted(x, edges[:-1])
+    return np.add.reduceat(piece, start, axis=1) / np.diff(edges)
 
 
 def _target(frequency_hz, psd):

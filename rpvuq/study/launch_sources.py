@@ -31,7 +31,6 @@ from rpvuq.excitation.exhaust import RocketExhaust, exhaust_response
 from rpvuq.excitation.release import KelvinVoigtBrake, release
 from rpvuq.excitation.transient import initial_transient
 from rpvuq.fe.dofs import UZ
-from rpvuq.spectral.realisation import realise_psd
 
 __all__ = [
     "engine_random_response",
@@ -40,10 +39,6 @@ __all__ = [
     "random_history",
     "release_history",
 ]
-
-
-#: White floor added to the random sources' auto-PSDs before realising, as a part of the variance.
-_FLOOR = 1e-9
 
 
 def _on_clock(time, values, start_index, n_time):
@@ -169,7 +164,8 @@ def exhaust_random_response(setup, spec, analysis):
 
 def random_history(response, clock, seed, *, until=None):
     """One realisation of a random response on the clock (random phases, seeded;
-    :func:`rpvuq.spectral.realisation.realise_psd` of its cross-PSD, all sensors jointly).
+    :func:`rpvuq.spectral.realisation.realise_psd` of its cross-PSD as it is, all sensors
+    jointly, :meth:`~rpvuq.spectral.response.RandomResponse.realise`).
 
     Parameters
     ----------
@@ -186,29 +182,7 @@ def random_history(response, clock, seed, *, until=None):
     """
     n = clock.n_time + clock.n_time % 2
     rng = np.random.default_rng(seed)
-    # Hermitian to the last bit (the propagated cross-PSD is, to round-off), a white floor of
-    # 1e-9 of each channel's variance, and zero at the realisation's bin edges just outside the
-    # spectrum's ends: the realisation averages the target over its bins by differences of a
-    # cumulative integral, whose round-off in a bin holding only a sliver of the spectrum would
-    # otherwise push the rank-one cross-PSD of a single force (the engine) just outside positive
-    # semi-definite (the linear fall to zero adds at most G(edge) df / 2 to the variance)
-    f = response.frequency_hz
-    s = response.cross_psd
-    s = 0.5 * (s + np.conj(np.swapaxes(s, 0, 1)))
-    floor = _FLOOR * np.asarray(response.rms) ** 2 / (f[-1] - f[0])
-    s = s + floor[:, None, None] * np.eye(s.shape[0])[:, :, None]
-    df = 1.0 / (n * clock.dt)
-    edges = df * (np.arange(n // 2) + 0.5)
-    zero = np.zeros((*s.shape[:2], 1), dtype=s.dtype)
-    above = np.searchsorted(edges, f[-1], side="right")
-    if above < edges.size:
-        f = np.concatenate([f, [edges[above]]])
-        s = np.concatenate([s, zero], axis=-1)
-    below = np.searchsorted(edges, f[0], side="left") - 1
-    if below >= 0:
-        f = np.concatenate([[edges[below]], f])
-        s = np.concatenate([zero, s], axis=-1)
-    sample = realise_psd(f, s, n, clock.dt, rng)[0, :, : clock.n_time]
+    sample = response.realise(n, clock.dt, rng)[0, :, : clock.n_time]
     if until is not None:
         sample = np.where(clock.time[None, :] <= until + 1e-12, sample, 0.0)
     return sample

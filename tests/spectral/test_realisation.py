@@ -160,3 +160,51 @@ def test_psd_factor_is_a_square_root(n, seed, singular):
     np.testing.assert_allclose(
         np.einsum("ijf,kjf->ikf", root, root.conj()), g, atol=1e-10 * abs(g).max()
     )
+
+
+def _peak_with_tiny_tail():
+    """A 1e4 unit²/Hz peak at 40 Hz on 5–500 Hz whose tail is 1e-30 (exact zeros on 300–350
+    Hz): beside the peak's variance 8.9e4 unit² a tail bin holds ~1e-33 unit², 38 orders below
+    one ulp of the cumulative variance (the engine's spectrum far from its resonances)."""
+    f = np.linspace(5.0, 500.0, 3001)
+    g = 1e4 * np.exp(-(((f - 40.0) / 5.0) ** 2)) + 1e-30
+    g[(f > 300.0) & (f < 350.0)] = 0.0
+    return f, g
+
+
+def test_tiny_and_zero_bins_of_one_channel_realise_with_the_right_mean_square():
+    """Regression: the bin averages were differences of the cumulative integral, whose
+    round-off (one ulp of 8.9e4, 1.5e-11) made tail bins negative: a ConfigError ('auto-PSDs
+    must be >= 0') for a valid target. Now finite, and with random phases the mean square is
+    Σ G_k Δf, the integral of the linear interpolant over the whole target (inside the band
+    [Δf/2, (n/2 − ½)Δf]): np.trapezoid, to 1e-12 (round-off of a 2048-term sum). A target of
+    1e-30 bins and zeros only realises at its own scale (mean square ~4e-28, to 1e-12)."""
+    f, g = _peak_with_tiny_tail()
+    for method in ("phase", "gaussian"):
+        x = realise_psd(f, g, 4096, 2.5e-4, np.random.default_rng(0), method=method)
+        assert np.all(np.isfinite(x))
+    x = realise_psd(f, g, 4096, 2.5e-4, np.random.default_rng(0), n_samples=3)
+    np.testing.assert_allclose(np.mean(x**2, axis=-1), np.trapezoid(g, f), rtol=1e-12)
+    tiny = np.where(g < 1e-29, g, 0.0)  # the tail alone: 1e-30 on ~370 Hz
+    x = realise_psd(f, tiny, 4096, 2.5e-4, np.random.default_rng(1))
+    np.testing.assert_allclose(np.mean(x**2), np.trapezoid(tiny, f), rtol=1e-12)
+    assert 3e-28 < np.trapezoid(tiny, f) < 5e-28
+
+
+def test_tiny_bins_of_a_rank_one_cross_psd_stay_semi_definite():
+    """Regression (the launch's engine: one force, a rank-one response cross-PSD h hᴴ g(f)):
+    round-off of the cumulative differences in the tail made |S_ij|² > S_ii S_jj, a
+    ConfigError, which the launch had hidden under a white floor of 1e-9 of the variance. Now
+    each bin is a sum of convex combinations of the target's rank-one matrices: the
+    realisation is finite and fully coherent, mean square of channel j = |h_j|² ∫ g df
+    (random phases, exact: 1e-10 for the eigen-factor's round-off; the factor drops the
+    round-off eigenvalues, ~eps λ_max, whose √eps-sized columns would otherwise add cross
+    terms of 1e-8)."""
+    f, g = _peak_with_tiny_tail()
+    h = np.array([1.0, 0.5 + 0.3j, -2.0])
+    s = h[:, None, None] * np.conj(h)[None, :, None] * g
+    x = realise_psd(f, s, 4096, 2.5e-4, np.random.default_rng(2), n_samples=2)
+    assert np.all(np.isfinite(x))
+    np.testing.assert_allclose(
+        np.mean(x**2, axis=-1), np.abs(h) ** 2 * np.trapezoid(g, f) * np.ones((2, 1)), rtol=1e-10
+    )
