@@ -1,5 +1,5 @@
 """Spectral random vibration: FRFs, PSD propagation, spectral moments, peak factors, realisations,
-inverse input estimation and the stationary random response of modal models.
+inverse input estimation, the stationary random response of modal models and maximax PSDs.
 
 PSDs are one-sided, per Hz (unit²/Hz); frequencies are in Hz (``frequency_hz``); spectral
 moments are taken in circular frequency ω = 2πf.
@@ -14,6 +14,7 @@ from rpvuq.spectral.frf import (
     residual_flexibility,
 )
 from rpvuq.spectral.inverse import InverseEstimate, gcv_function, inverse_input_psd
+from rpvuq.spectral.maximax import MAXIMAX_TAPERS, MaximaxPSD, maximax_psd, sliding_windows
 from rpvuq.spectral.moments import SpectralMoments, spectral_moment, spectral_moments
 from rpvuq.spectral.peaks import (
     EULER_GAMMA,
@@ -90,4 +91,9 @@ __all__ = [  # noqa: RUF022 (grouped by module)
     "RandomResponse",
     "modal_response",
     "stationary_response",
+    # maximax PSD
+    "MAXIMAX_TAPERS",
+    "MaximaxPSD",
+    "maximax_psd",
+    "sliding_windows",
 ]
