@@ -31,7 +31,12 @@ Keys, defaults and ranges (the kernels' defaults; units in brackets)::
     [analysis]                  band_hz = 500 in (0, 2000] [Hz] (the band 0-band_hz of every
                                 source), max_frequency_hz = 2 band_hz (the mode cut-off of the
                                 transient and random sources, >= 2 band_hz), peak_method =
-                                "der_kiureghian" | "vanmarcke" | "davenport"
+                                "der_kiureghian" | "vanmarcke" | "davenport", srs_q = 10 in
+                                [0.5, 1000], srs_low_hz = 5 in (0, band_hz) [Hz],
+                                qualification_srs = CSV (optional), psd_window = 0.2 (or
+                                the clock if shorter) in [10/band_hz, 10] [s] (and at most the
+                                clock, checked when it is built), psd_overlap = 0.5 in [0, 0.9],
+                                qualification_psd = CSV (optional)
 """
 
 from collections.abc import Mapping
@@ -57,6 +62,9 @@ __all__ = [
     "EXHAUST_CORRELATIONS",
     "LAUNCH_PEAK_METHODS",
     "LAUNCH_SOURCES",
+    "PSD_BINS_IN_BAND",
+    "PSD_WINDOW_DEFAULT",
+    "PSD_WINDOW_MAX",
     "AnalysisSpec",
     "EngineSpec",
     "FeedbackSpec",
@@ -77,6 +85,13 @@ _ON_BY_DEFAULT = ("track_unevenness", "launcher_feedback")
 LAUNCH_PEAK_METHODS = ("der_kiureghian", "vanmarcke", "davenport")
 #: Spatial correlation models of the exhaust pressure (:mod:`rpvuq.excitation.exhaust`).
 EXHAUST_CORRELATIONS = ("diffuse", "exponential", "independent", "full", "propagating")
+
+#: Fewest bins of the maximax PSD (spacing 1/psd_window) across the analysis band.
+PSD_BINS_IN_BAND = 10
+#: Longest accepted ``analysis.psd_window`` [s] (before the clock is known).
+PSD_WINDOW_MAX = 10.0
+#: ``analysis.psd_window`` when the case gives none [s] (the whole clock if shorter).
+PSD_WINDOW_DEFAULT = 0.2
 
 _SCALE = (Real(0.0, 100.0), 1.0)
 _SEED = Integer(0, 2**63 - 1)
@@ -301,6 +316,19 @@ class AnalysisSpec:
     qualification_srs : Path or None
         A qualification SRS (CSV ``frequency_hz, acceleration`` [Hz, m/s²], relative to the
         case file) the combined SRS is compared with (``srs_margin_db``).
+    psd_window : float or None
+        Duration [s] of the sliding windows of the maximax PSD, in [10/band_hz, 10] (at least
+        10 bins of ``1/psd_window`` across the band) and at most the launch clock (checked by
+        :func:`rpvuq.study.launch_srs.psd_window` once the clock is built). Default (None):
+        :data:`PSD_WINDOW_DEFAULT` = 0.2 s, or the whole clock if that is shorter: a 5 Hz
+        resolution (the SRS's lowest frequency and the engine's band start; the first elastic
+        modes are 3.6-9.3 Hz) and 8 windows over the 0.87 s clock of the reference launch.
+    psd_overlap : float
+        Least overlap of neighbouring windows, a fraction in [0, 0.9]; default 0.5 (the usual
+        choice for the Hann taper, which weights the windows' ends down).
+    qualification_psd : Path or None
+        A qualification PSD (CSV ``frequency_hz, psd`` [Hz, (m/s²)²/Hz], relative to the case
+        file) the combined maximax PSD is compared with (``psd_margin_db``).
     """
 
     band_hz: float = 500.0
@@ -309,6 +337,9 @@ class AnalysisSpec:
     srs_q: float = 10.0
     srs_low_hz: float = 5.0
     qualification_srs: Path | None = None
+    psd_window: float | None = None
+    psd_overlap: float = 0.5
+    qualification_psd: Path | None = None
 
     @property
     def mode_cutoff_hz(self) -> float:
@@ -325,6 +356,9 @@ def read_analysis(data: Any, base_dir: Path, info: CaseInfo) -> AnalysisSpec:
         "srs_q": (Real(0.5, 1000.0), 10.0),
         "srs_low_hz": (Real(0.0, 2000.0, lo_open=True, unit="Hz"), 5.0),
         "qualification_srs": (_FILE, None),
+        "psd_window": (Real(0.0, PSD_WINDOW_MAX, lo_open=True, unit="s"), None),
+        "psd_overlap": (Real(0.0, 0.9), 0.5),
+        "qualification_psd": (_FILE, None),
     }
     values = read_table({} if data is None else data, "analysis", rules)
     if values["srs_low_hz"] >= values["band_hz"]:
@@ -333,9 +367,16 @@ def read_analysis(data: Any, base_dir: Path, info: CaseInfo) -> AnalysisSpec:
             values["srs_low_hz"],
             f"a number in (0, {values['band_hz']:g}) [Hz] (below analysis.band_hz)",
         )
-    if values["qualification_srs"] is not None:
-        values["qualification_srs"] = case_file(
-            values["qualification_srs"], base_dir, "analysis.qualification_srs", info
+    for key in ("qualification_srs", "qualification_psd"):
+        if values[key] is not None:
+            values[key] = case_file(values[key], base_dir, f"analysis.{key}", info)
+    shortest = PSD_BINS_IN_BAND / values["band_hz"]
+    if values["psd_window"] is not None and values["psd_window"] < shortest * (1.0 - 1e-12):
+        raise out_of_range(
+            "analysis.psd_window",
+            values["psd_window"],
+            f"a duration in [{shortest:g}, {PSD_WINDOW_MAX:g}] [s] (at least "
+            f"{PSD_BINS_IN_BAND} bins of 1/psd_window across the band 0-analysis.band_hz)",
         )
     top = values["max_frequency_hz"]
     if top is not None and top < 2.0 * values["band_hz"]:

@@ -16,11 +16,18 @@ full set):
   ``wheel_load_amplification`` and the share of the time a wheel is off its rail
   (``contact_active``).
 - **Motion and coupling**: ``v``, ``a`` over time, ``coupling_residual(iteration)``.
+- **Qualification spectra** (needs ``combined_srs(location, frequency)`` or
+  ``combined_maximax_psd(location, psd_frequency)``): the combined history's SRS [g] and maximax
+  PSD [g²/Hz] side by side, log-log, one line per sensor point, the qualification spectra
+  (``qualification_srs``, ``qualification_psd``) dashed; a table per point of the largest SRS
+  and maximax PSD with their frequencies and the smallest margins (``srs_min_margin_db``,
+  ``psd_min_margin_db``).
 """
 
 import numpy as np
 import xarray as xr
 
+from rpvuq.constants import GRAVITY
 from rpvuq.report.figures import embed, new_figure
 from rpvuq.report.markup import element, join, number, table
 from rpvuq.report.page import Section
@@ -281,6 +288,82 @@ def _motion_section(ds: xr.Dataset, dpi: float) -> Section | None:
     )
 
 
+#: ``units`` of a PSD of accelerations in m/s² (shown in g²/Hz).
+_PSD_UNITS = frozenset({"(m/s^2)^2/Hz", "(m/s²)²/Hz", "m^2 s-4 Hz-1"})
+
+#: (spectrum, its frequency dimension, qualification, smallest margin, axis label) per panel.
+_SPECTRA = (
+    ("combined_srs", "frequency", "qualification_srs", "srs_min_margin_db", "SRS"),
+    ("combined_maximax_psd", "psd_frequency", "qualification_psd", "psd_min_margin_db", "PSD"),
+)
+
+
+def _spectrum(da: xr.DataArray) -> tuple[np.ndarray, str]:
+    """Values to show and their unit: accelerations in g, PSDs of accelerations in g²/Hz."""
+    if str(da.attrs.get("units", "")).strip() in _PSD_UNITS:
+        return np.asarray(da.values, float) / GRAVITY**2, "g²/Hz"
+    shown, unit = display(da)
+    return np.asarray(shown.values, float), unit
+
+
+def _positive(values: np.ndarray) -> np.ndarray:
+    return np.where(values > 0, values, np.nan)
+
+
+def _spectra_section(ds: xr.Dataset, dpi: float) -> Section | None:
+    panels = [p for p in _SPECTRA if has(ds, p[0], "location", p[1])]
+    if not panels:
+        return None
+    locations = labels(ds, "location")
+    figure, axes = new_figure(1, len(panels), height=2.8)
+    heads, columns, shown = ["location"], [], set()
+    for ax, (name, dim, qual, margin, word) in zip(axes.flat, panels, strict=True):
+        values, unit = _spectrum(ds[name].transpose("location", dim))
+        f = np.asarray(ds[dim].values, float)
+        for i, loc in enumerate(locations):
+            ax.loglog(f, _positive(values[i]), lw=0.9, label=loc)
+        if has(ds, qual, dim):
+            q, _ = _spectrum(ds[qual])
+            ax.loglog(f, _positive(q), color="k", ls="--", lw=1.0, label="qualification")
+            shown.add(qual)
+        ax.set_xlabel("frequency [Hz]")
+        ax.set_ylabel(f"{word} [{unit}]")
+        ax.set_title(f"combined {'maximax ' if word == 'PSD' else ''}{word}")
+        shown.add(name)
+        top = np.nanargmax(np.where(np.isfinite(values), values, -np.inf), axis=-1)
+        columns.append([number(values[i, top[i]]) for i in range(len(locations))])
+        columns.append([number(f[top[i]]) for i in range(len(locations))])
+        heads += [f"largest {word} [{unit}]", "at [Hz]"]
+        if has(ds, margin, "location"):
+            columns.append([number(v) for v in ds[margin].transpose("location").values])
+            heads.append(f"smallest {word} margin [dB]")
+            shown.add(margin)
+    handles, names = axes.flat[0].get_legend_handles_labels()
+    figure.legend(handles, names, loc="outside lower center", ncols=min(len(names), 4))
+    notes = []
+    if "srs_q" in ds.attrs:
+        notes.append(f"SRS maximax, Q = {float(ds.attrs['srs_q']):g}")
+    if "psd_window" in ds.attrs:
+        notes.append(
+            f"maximax PSD over {ds.attrs.get('psd_windows', '?')} Hann windows of "
+            f"{float(ds.attrs['psd_window']):g} s (overlap >= {ds.attrs.get('psd_overlap', '?')})"
+        )
+    caption = "Combined history at each sensor point: " + "; ".join(notes or ["spectra"])
+    rows = [[loc, *(col[i] for col in columns)] for i, loc in enumerate(locations)]
+    body = join(
+        [
+            embed(figure, caption + "; dashed: qualification.", dpi=dpi),
+            table(
+                heads,
+                rows,
+                caption="Largest combined spectra and smallest qualification margins.",
+                numeric=[False] + [True] * (len(heads) - 1),
+            ),
+        ]
+    )
+    return Section("spectra", "Qualification spectra", body, 1, frozenset(shown))
+
+
 def launch_sections(ds: xr.Dataset, dpi: float) -> list[Section]:
     """The launch sections that the Dataset's variables allow (none for another kind)."""
     sections = []
@@ -313,4 +396,7 @@ def launch_sections(ds: xr.Dataset, dpi: float) -> list[Section]:
         motion = _motion_section(ds, dpi)
         if motion is not None:
             sections.append(motion)
+        spectra = _spectra_section(ds, dpi)
+        if spectra is not None:
+            sections.append(spectra)
     return sections

@@ -87,6 +87,7 @@ from rpvuq.models.library import load_model
 from rpvuq.study.keys import case_keys
 from rpvuq.study.launch_clock import launch_clock
 from rpvuq.study.launch_setup import VSI_SOURCES, LaunchSetup, prepare_sources
+from rpvuq.study.launch_srs import check_psd_window
 from rpvuq.study.registry import register_study
 from rpvuq.vsi import launch_coupling as lc
 
@@ -512,6 +513,7 @@ def prepare_launch(case, scenario=None) -> LaunchSetup:
         thrust_driven=thrust_driven,
         after=case.sources.release.after,
     )
+    check_psd_window(case.analysis, clock)
     t_contact = clock.brake_contact
     if thrust_driven:
         v_c, a_c = float(motion.velocity(t_contact)), float(motion.acceleration(t_contact))

@@ -31,6 +31,15 @@ Schema (every variable with ``units`` and ``long_name``; z up; ``location`` in
   ``analysis.qualification_srs``: ``qualification_srs(frequency)``,
   ``srs_margin_db(location, frequency)`` = 20 log10(qualification / combined SRS) and
   ``srs_min_margin_db(location)``;
+- ``maximax_psd(source, location, psd_frequency)`` and ``combined_maximax_psd(location,
+  psd_frequency)`` [(m/s²)²/Hz]: the maximax PSDs (the largest, over sliding windows of
+  ``analysis.psd_window`` (default 0.2 s, or the whole clock if shorter) overlapping by at
+  least ``analysis.psd_overlap``, of each window's periodic-Hann periodogram,
+  :func:`rpvuq.spectral.maximax.maximax_psd`) on the bins ``psd_frequency`` = k/psd_window
+  in (0, band] [Hz] (a coordinate of its own: the SRS's ``frequency`` is log-spaced); with
+  ``analysis.qualification_psd``: ``qualification_psd(psd_frequency)``,
+  ``psd_margin_db(location, psd_frequency)`` = 10 log10(qualification / combined maximax
+  PSD) and ``psd_min_margin_db(location)``;
 - attributes: case name and kind, the events ``firing`` (0), ``first_motion``,
   ``brake_contact``, ``release`` (NaN with the release source off) and ``burn_end`` [s],
   ``vsi_start`` [s] (the VSI run's first sample: first motion, or firing for a thrust-driven
@@ -38,7 +47,9 @@ Schema (every variable with ``units`` and ``long_name``; z up; ``location`` in
   ``band_hz`` and ``band_low_hz`` (0) of the analysis band, ``mode_cutoff_hz`` of the transient
   and random sources, the VSI run's ``duration`` [s] and ``n_steps``, ``time_step``, scenario,
   coupling, converged, iterations, modes per body, contact method and its parameter, exit
-  velocity, inertia_load, the seeds of the random sources.
+  velocity, inertia_load, the seeds of the random sources, ``srs_q``, and of the maximax PSD
+  ``psd_window`` [s] (rounded to samples), ``psd_overlap``, ``psd_windows`` (their number),
+  ``psd_resolution_hz`` and ``psd_taper``.
 """
 
 import numpy as np
@@ -46,9 +57,13 @@ import xarray as xr
 
 from rpvuq.constants import WHEELS
 from rpvuq.errors import RpvuqError
+from rpvuq.spectral.maximax import maximax_psd
 from rpvuq.study.launch_srs import (
     interpolate_log,
+    load_qualification_psd,
     load_qualification_srs,
+    psd_margin_db,
+    psd_window,
     qualification_margin_db,
     shock_response_spectrum,
     srs_frequencies,
@@ -251,6 +266,69 @@ def _srs_variables(case, clock, stacked, combined):
     return data, coords, {"srs_q": float(a.srs_q)}
 
 
+def _maximax_variables(case, clock, stacked, combined):
+    """The maximax PSD of each source and of the combined history on the bins in (0, band],
+    and the margin against the case's qualification PSD."""
+    a = case.analysis
+    window = psd_window(a, clock)
+    both = maximax_psd(
+        np.concatenate([stacked, combined[None]]), clock.dt, window, overlap=a.psd_overlap
+    )
+    f = both.frequency_hz
+    keep = (f > 0) & (f <= min(clock.band_hz, 0.5 / clock.dt) * (1.0 + 1e-12))
+    f, psd = f[keep], both.psd[..., keep]
+    window = f"{both.window_duration:g} s windows, {both.n_windows}, overlap >= {a.psd_overlap:g}"
+    unit = "(m/s^2)^2/Hz"
+    data = {
+        "maximax_psd": _var(
+            ("source", "location", "psd_frequency"),
+            psd[:-1],
+            unit,
+            f"maximax PSD of z acceleration ({window}, Hann)",
+        ),
+        "combined_maximax_psd": _var(
+            ("location", "psd_frequency"),
+            psd[-1],
+            unit,
+            f"maximax PSD of the combined z acceleration ({window}, Hann)",
+        ),
+    }
+    if a.qualification_psd is not None:
+        f_q, g_q = load_qualification_psd(a.qualification_psd)
+        qual = interpolate_log(f_q, g_q, f)
+        margin = psd_margin_db(psd[-1], qual)
+        data["qualification_psd"] = _var(
+            ("psd_frequency",), qual, unit, "qualification PSD (NaN outside its table)"
+        )
+        data["psd_margin_db"] = _var(
+            ("location", "psd_frequency"),
+            margin,
+            "dB",
+            "10 log10(qualification / combined maximax PSD): > 0 where the qualification covers it",
+        )
+        data["psd_min_margin_db"] = _var(
+            ("location",),
+            np.nanmin(margin, axis=-1),
+            "dB",
+            "smallest margin of the qualification over the combined maximax PSD",
+        )
+    coords = {
+        "psd_frequency": (
+            "psd_frequency",
+            f,
+            {"units": "Hz", "long_name": "maximax PSD frequency (bin centre)"},
+        )
+    }
+    attrs = {
+        "psd_window": float(both.window_duration),
+        "psd_overlap": float(a.psd_overlap),
+        "psd_windows": int(both.n_windows),
+        "psd_resolution_hz": float(both.resolution_hz),
+        "psd_taper": both.taper,
+    }
+    return data, coords, attrs
+
+
 def launch_dataset(setup, problem, response, histories, levels) -> xr.Dataset:
     """The Dataset of one launch (module docstring).
 
@@ -343,10 +421,11 @@ def launch_dataset(setup, problem, response, histories, levels) -> xr.Dataset:
         coords.update(vsi_coords)
         attrs.update(vsi_attrs)
         coords["wheel"] = ("wheel", np.array(WHEELS), {"long_name": "wheel"})
-    srs_data, srs_coords, srs_attrs = _srs_variables(case, clock, stacked, combined)
-    data.update(srs_data)
-    coords.update(srs_coords)
-    attrs.update(srs_attrs)
+    for part in (_srs_variables, _maximax_variables):
+        part_data, part_coords, part_attrs = part(case, clock, stacked, combined)
+        data.update(part_data)
+        coords.update(part_coords)
+        attrs.update(part_attrs)
     ds = xr.Dataset(data, coords=coords, attrs=attrs)
     if not np.all(np.isfinite(stacked)):
         raise RpvuqError(f"the {case.name} case produced non-finite acceleration values")

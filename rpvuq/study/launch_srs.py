@@ -1,4 +1,5 @@
-"""Shock response spectra of the launch histories, and the margin against a qualification SRS.
+"""What equipment is qualified against: the shock response spectra and maximax PSDs of the
+launch histories, and their margins against qualification spectra.
 
 The shock response spectrum (SRS) of a base acceleration history ``a(t)`` at natural frequency
 ``f_n`` is the largest absolute acceleration of a single-degree-of-freedom oscillator (damping
@@ -13,15 +14,31 @@ recursive formula for calculating shock response spectra", Shock and Vibration B
 
 The residual vibration is taken by running the filter on over zeros for two periods of the
 lowest frequency.
+
+The maximax PSD (:func:`rpvuq.spectral.maximax.maximax_psd`: one periodic-Hann periodogram per
+sliding window of ``analysis.psd_window`` overlapping by ``analysis.psd_overlap``, the largest
+over the windows at each frequency) is reported on its bins in (0, band], in (m/s²)²/Hz; its
+margin against a qualification PSD is ``10 log10(qualification / maximax)`` [dB] (a power
+ratio, where the SRS's margin is an amplitude ratio, 20 log10). Qualification tables are CSV
+files: ``#`` comment lines, one header line, rows ``frequency_hz, value``, read log-log between
+their rows and NaN outside them.
 """
 
 import numpy as np
 from scipy.signal import lfilter
 
+from rpvuq.checks import out_of_range
+from rpvuq.config.launch_sources import PSD_BINS_IN_BAND, PSD_WINDOW_DEFAULT
 from rpvuq.errors import ConfigError
 
 __all__ = [
     "SRS_OCTAVE_FRACTION",
+    "check_psd_window",
+    "interpolate_log",
+    "load_qualification_psd",
+    "load_qualification_srs",
+    "psd_margin_db",
+    "psd_window",
     "qualification_margin_db",
     "shock_response_spectrum",
     "srs_frequencies",
@@ -101,18 +118,27 @@ def qualification_margin_db(srs, qualification):
         return 20.0 * np.log10(qual / np.asarray(srs, dtype=float))
 
 
-def load_qualification_srs(path):
-    """A qualification SRS table: ``#`` comment lines, one header line, rows
-    ``frequency_hz, acceleration`` [Hz, m/s²], frequencies increasing, values > 0.
+def psd_margin_db(psd, qualification):
+    """``10 log10(qualification / psd)`` [dB]: positive where the qualification PSD covers it.
 
-    Returns
-    -------
-    frequency_hz, acceleration : ndarray, shape (n,)
+    Parameters
+    ----------
+    psd : array_like, shape (..., n_f)
+        [(m/s²)²/Hz].
+    qualification : array_like, shape (n_f,)
+        The qualification PSD at the same frequencies [same unit], > 0.
     """
+    qual = np.asarray(qualification, dtype=float)
+    with np.errstate(divide="ignore"):
+        return 10.0 * np.log10(qual / np.asarray(psd, dtype=float))
+
+
+def _load_table(path, what, column):
+    """Rows ``frequency_hz, <column>`` of a qualification CSV (module docstring)."""
     from rpvuq.files import read_text
 
     rows = []
-    for number, line in enumerate(read_text(path, what="qualification SRS").splitlines(), 1):
+    for number, line in enumerate(read_text(path, what=what).splitlines(), 1):
         text = line.strip()
         if not text or text.startswith("#"):
             continue
@@ -122,13 +148,72 @@ def load_qualification_srs(path):
         except (ValueError, IndexError):
             if rows or len(cells) != 2:
                 raise ConfigError(
-                    f"{path}, line {number}: expected 'frequency_hz, acceleration', got {text!r}"
+                    f"{path}, line {number}: expected 'frequency_hz, {column}', got {text!r}"
                 ) from None
     data = np.array(rows, dtype=float).reshape(-1, 2)
     f, a = data[:, 0], data[:, 1]
     if f.size < 2 or np.any(np.diff(f) <= 0) or f[0] <= 0 or np.any(a <= 0):
         raise ConfigError(f"{path}: need >= 2 rows, increasing frequencies > 0 Hz, values > 0")
     return f, a
+
+
+def load_qualification_srs(path):
+    """A qualification SRS table: ``#`` comment lines, one header line, rows
+    ``frequency_hz, acceleration`` [Hz, m/s²], frequencies increasing, values > 0.
+
+    Returns
+    -------
+    frequency_hz, acceleration : ndarray, shape (n,)
+    """
+    return _load_table(path, "qualification SRS", "acceleration")
+
+
+def load_qualification_psd(path):
+    """A qualification PSD table: as :func:`load_qualification_srs` with rows
+    ``frequency_hz, psd`` [Hz, (m/s²)²/Hz].
+
+    Returns
+    -------
+    frequency_hz, psd : ndarray, shape (n,)
+    """
+    return _load_table(path, "qualification PSD", "psd")
+
+
+def psd_window(analysis, clock):
+    """The maximax PSD's window [s] of a case on its clock: ``analysis.psd_window``, refused
+    if longer than the clock's record, or by default
+    :data:`~rpvuq.config.launch_sources.PSD_WINDOW_DEFAULT` (0.2 s) or the record if shorter.
+
+    Parameters
+    ----------
+    analysis : rpvuq.config.launch_sources.AnalysisSpec
+    clock : rpvuq.study.launch_clock.LaunchClock
+        Its ``n_time`` samples of ``dt`` are the record, ``n_time dt`` [s] long.
+
+    Raises
+    ------
+    ConfigError
+        Naming ``analysis.psd_window`` and the accepted range [10/band_hz, n_time dt] [s].
+    """
+    record = clock.n_time * clock.dt
+    if analysis.psd_window is None:
+        return min(PSD_WINDOW_DEFAULT, record)
+    if round(analysis.psd_window / clock.dt) > clock.n_time:
+        shortest = PSD_BINS_IN_BAND / analysis.band_hz
+        raise out_of_range(
+            "analysis.psd_window",
+            analysis.psd_window,
+            f"a duration in [{shortest:g}, {record:.6g}] [s] (at most the launch clock: "
+            f"{clock.n_time} samples of solver.time_step = {clock.dt:g} s, from firing to "
+            "sources.release.after past brake contact)",
+        )
+    return float(analysis.psd_window)
+
+
+def check_psd_window(analysis, clock) -> None:
+    """:func:`psd_window`'s check alone (what :func:`rpvuq.study.launch.prepare_launch` runs
+    as soon as the clock is built, before any source is computed)."""
+    psd_window(analysis, clock)
 
 
 def interpolate_log(f_table, values, frequency_hz):

@@ -7,6 +7,7 @@ are the kernels' own, and every refusal names the key path and the accepted rang
 import pytest
 
 from rpvuq.config import case_to_dict, parse_case
+from rpvuq.config.launch_sources import PSD_WINDOW_DEFAULT
 from rpvuq.constants import SOURCES
 from rpvuq.errors import ConfigError
 from rpvuq.excitation.exhaust import RocketExhaust
@@ -100,8 +101,38 @@ def test_round_trip_through_the_mapping():
             r"\[1000, 10000\]",
         ),
         (None, {"peak_method": "gumbel"}, r"analysis\.peak_method = 'gumbel' is not accepted"),
+        (
+            None,
+            {"band_hz": 500.0, "psd_window": 0.01},
+            r"analysis\.psd_window = 0\.01 is out of range: expected a duration in "
+            r"\[0\.02, 10\] \[s\] \(at least 10 bins",
+        ),
+        (None, {"psd_window": 0.0}, r"analysis\.psd_window = 0\.0 is out of range"),
+        (None, {"psd_window": 11.0}, r"analysis\.psd_window = 11\.0 .*\(0, 10\] \[s\]"),
+        (None, {"psd_overlap": 0.95}, r"analysis\.psd_overlap = 0\.95 .*\[0, 0\.9\]"),
     ],
 )
 def test_refusals_name_the_key_and_the_range(sources, analysis, message):
     with pytest.raises(ConfigError, match=message):
         _case(sources, analysis)
+
+
+def test_maximax_psd_keys():
+    """Defaults: the window left to the study (0.2 s or the clock), overlapping by half, no
+    qualification PSD."""
+    a = _case().analysis
+    assert (a.psd_window, a.psd_overlap, a.qualification_psd) == (None, 0.5, None)
+    assert PSD_WINDOW_DEFAULT == 0.2
+    assert _case(analysis={"band_hz": 100.0, "psd_window": 0.1}).analysis.psd_window == 0.1
+
+
+def test_qualification_psd_path(tmp_path):
+    """A qualification PSD file is read relative to the case file; it survives the round
+    trip."""
+    (tmp_path / "q.csv").write_text("frequency_hz,psd\n1,1\n500,1\n")
+    data = {"case": {"kind": "launch", "name": "t"}, "solver": {"time_step": 2.5e-4}}
+    data["analysis"] = {"qualification_psd": "q.csv", "psd_overlap": 0.0}
+    case = parse_case(data, base_dir=tmp_path)
+    assert case.analysis.qualification_psd == tmp_path / "q.csv"
+    again = parse_case(case_to_dict(case), base_dir=tmp_path)
+    assert again.analysis == case.analysis

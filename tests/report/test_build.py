@@ -26,7 +26,7 @@ DPI = 40
 
 #: Sections (id: figures) each kind's report must have beyond summary/inputs/versions/contents.
 EXPECTED = {
-    "launch_ds": {"sources": 1, "histories": 1, "wheel-loads": 1, "motion": 1},
+    "launch_ds": {"sources": 1, "histories": 1, "wheel-loads": 1, "motion": 1, "spectra": 1},
     "beam_ds": {"beam-response": 1},
     "beam_modes_ds": {"modes": 1},
     "launch_modes_ds": {"modes": 1},
@@ -117,6 +117,21 @@ def test_launch_source_table_is_the_dataset_in_g(launch_ds, report, parse):
         total = launch_ds["combined_acceleration"].sel(location=loc).values
         peak, rms = body[loc, launch_ds["combined_acceleration"].attrs["long_name"]][:2]
         assert _close(peak, float(np.nanmax(np.abs(total))) / GRAVITY)
+
+
+def test_launch_spectra_table_is_the_dataset(launch_ds, report, parse):
+    """The combined SRS [g] and maximax PSD [g²/Hz] at each point: the table's largest values
+    and their frequencies are the Dataset's."""
+    rows = _rows(parse(report("launch_ds")), "spectra")
+    assert rows[0][1:] == ["largest SRS [g]", "at [Hz]", "largest PSD [g²/Hz]", "at [Hz]"]
+    for row in rows[1:]:
+        srs = launch_ds["combined_srs"].sel(location=row[0])
+        psd = launch_ds["combined_maximax_psd"].sel(location=row[0])
+        assert _close(row[1], float(srs.max()) / GRAVITY)
+        assert _close(row[2], float(srs["frequency"][np.argmax(srs.values)]))
+        assert _close(row[3], float(psd.max()) / GRAVITY**2)
+        assert _close(row[4], float(psd["psd_frequency"][np.argmax(psd.values)]))
+    assert len(rows) == 1 + launch_ds.sizes["location"]
 
 
 def test_launch_wheel_table_is_the_dataset(launch_ds, report, parse):

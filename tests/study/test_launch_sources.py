@@ -296,3 +296,65 @@ def test_thrust_driven_launch_with_every_source():
     assert np.all(v[ds["time"].values < a["first_motion"]] == 0.0)
     assert a["brake_contact"] < a["release"] < a["brake_contact"] + 0.02
     assert float(np.abs(ds["acceleration"].sel(source="release")).max()) > 0.0
+
+
+def test_maximax_psd_of_the_launch(reference):
+    """maximax_psd(source, location, psd_frequency) and the combined one on the bins k/T_w in
+    (0, band] (T_w = 0.2 s: 5 Hz bins to 100 Hz), the kernel's values on the Dataset's own
+    histories (1e-12). Independent checks: a window's |X| of the sum is at most the sum of the
+    sources' |X| (triangle inequality), so sqrt(combined maximax) <= Σ sqrt(maximax per
+    source) (1e-12); and a source's level c scales its maximax PSD by c² and leaves the
+    others' as they are."""
+    from rpvuq.spectral import maximax_psd
+
+    setup, ds = reference
+    assert ds["maximax_psd"].dims == ("source", "location", "psd_frequency")
+    assert ds["maximax_psd"].attrs["units"] == "(m/s^2)^2/Hz"
+    f = ds["psd_frequency"].values
+    np.testing.assert_allclose(f, 5.0 * np.arange(1, 21), rtol=1e-12)
+    a = ds.attrs
+    assert (a["psd_window"], a["psd_overlap"], a["psd_resolution_hz"]) == (0.2, 0.5, 5.0)
+    direct = maximax_psd(ds["combined_acceleration"].values, setup.clock.dt, 0.2)
+    np.testing.assert_allclose(ds["combined_maximax_psd"].values, direct.psd[:, 1:21], rtol=1e-12)
+    assert a["psd_windows"] == direct.n_windows >= 2
+    bound = np.sqrt(ds["maximax_psd"]).sum("source") ** 2
+    assert bool((ds["combined_maximax_psd"] <= bound * (1 + 1e-12)).all())
+    again = setup.run(levels={"engine": 3.0})
+    np.testing.assert_allclose(
+        again["maximax_psd"].sel(source="engine"),
+        9.0 * ds["maximax_psd"].sel(source="engine"),
+        rtol=1e-12,
+    )
+    others = [s for s in ds["source"].values if s != "engine"]
+    np.testing.assert_array_equal(
+        again["maximax_psd"].sel(source=others), ds["maximax_psd"].sel(source=others)
+    )
+
+
+def test_a_psd_window_longer_than_the_clock_is_refused_at_entry():
+    """The clock of the toy launch is known only once the motion is: prepare_launch refuses a
+    window longer than it, naming the key and the accepted range, before any source is
+    computed."""
+    with pytest.raises(
+        ConfigError,
+        match=r"analysis\.psd_window = 5\.0 is out of range: expected a duration "
+        r"in \[0\.1, 0\.\d+\] \[s\] \(at most the launch clock",
+    ):
+        prepare_launch(_case(analysis={"psd_window": 5.0}))
+
+
+def test_qualification_psd_margin(tmp_path):
+    """A flat 0.04 g²/Hz table: the margin is 10 log10(qualification / combined maximax PSD)
+    (1e-12), its minimum over frequency the smallest margin."""
+    table = tmp_path / "qual_psd.csv"
+    level = 0.04 * 9.80665**2
+    table.write_text(f"# flat 0.04 g^2/Hz\nfrequency_hz,psd\n1.0,{level}\n1000.0,{level}\n")
+    data = _data({name: name in ("initial_transient", "engine") for name in SOURCES})
+    data["rails"] = {"kind": "smooth"}
+    data["analysis"]["qualification_psd"] = "qual_psd.csv"
+    ds = run_case(parse_case(data, base_dir=tmp_path))
+    np.testing.assert_allclose(ds["qualification_psd"].values, level, rtol=1e-12)
+    expected = 10 * np.log10(level / ds["combined_maximax_psd"].values)
+    np.testing.assert_allclose(ds["psd_margin_db"].values, expected, rtol=1e-12)
+    np.testing.assert_allclose(ds["psd_min_margin_db"].values, expected.min(-1), rtol=1e-12)
+    assert "srs_margin_db" not in ds  # each qualification is optional on its own

@@ -15,6 +15,8 @@ import pytest
 from rpvuq.errors import ConfigError
 from rpvuq.study.launch_srs import (
     interpolate_log,
+    load_qualification_psd,
+    psd_margin_db,
     qualification_margin_db,
     shock_response_spectrum,
     srs_frequencies,
@@ -75,3 +77,19 @@ def test_batches_frequencies_and_the_margin():
         shock_response_spectrum(x, 1e-3, [200.0])
     with pytest.raises(ConfigError, match=r"q = 0.1 is out of range"):
         shock_response_spectrum(x, 1e-3, [10.0], 0.1)
+
+
+def test_qualification_psd_table_and_its_margin(tmp_path):
+    """A PSD table read log-log (a power law of slope 3 dB/octave, f¹, is exact), NaN outside it;
+    the margin is a power ratio: a PSD a tenth of the qualification is 10 dB below it."""
+    good = tmp_path / "q.csv"
+    good.write_text("# a comment\nfrequency_hz, psd\n10, 0.01\n1000, 1.0\n")
+    f, g = load_qualification_psd(good)
+    at = interpolate_log(f, g, [5.0, 20.0, 640.0, 2000.0])
+    np.testing.assert_allclose(at[1:3], [0.02, 0.64], rtol=1e-12)
+    assert np.isnan(at[0]) and np.isnan(at[3])
+    np.testing.assert_allclose(psd_margin_db(at[1:3] / 10.0, at[1:3]), 10.0, rtol=1e-12)
+    bad = tmp_path / "bad.csv"
+    bad.write_text("frequency_hz, psd\n10, 0.01\n20, x\n")
+    with pytest.raises(ConfigError, match=r"line 3: expected 'frequency_hz, psd'"):
+        load_qualification_psd(bad)
