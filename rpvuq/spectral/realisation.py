@@ -48,7 +48,8 @@ REALISATION_METHODS = ("phase", "gaussian")
 
 def psd_factor(psd):
     """Square roots ``L`` with ``L Lᴴ = G`` of Hermitian PSD matrices, one per frequency
-    (Cholesky where definite, eigen-decomposition otherwise).
+    (Cholesky where definite, eigen-decomposition otherwise, each eigenvector's largest entry
+    real and positive).
 
     Parameters
     ----------
@@ -70,6 +71,13 @@ def psd_factor(psd):
     # eigenvalues at the decomposition's round-off (~ n eps λ_max) are zeros: kept, their
     # √eps-sized columns would add cross terms of ~1e-8 λ_max to a rank-deficient realisation
     noise = 16.0 * g.shape[1] * np.finfo(float).eps * scale
+    # an eigenvector's phase is arbitrary: each is turned so that its largest entry is real
+    # and positive (as a Cholesky column's diagonal is), so that the factor, and a realisation
+    # with given random numbers, change continuously with the target (a level on a rank-one
+    # target scales its realisation instead of drawing another)
+    lead = np.take_along_axis(vec, np.argmax(np.abs(vec), axis=1)[:, None, :], axis=1)
+    size = np.abs(lead)
+    vec = vec * np.where(size > 0, np.conj(lead) / np.where(size > 0, size, 1.0), 1.0)
     root = vec * np.sqrt(np.where(lam > noise, lam, 0.0))[:, None, :]
     definite = lam[:, 0] > 1e-10 * scale[:, 0]
     if np.any(definite):

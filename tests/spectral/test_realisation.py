@@ -208,3 +208,22 @@ def test_tiny_bins_of_a_rank_one_cross_psd_stay_semi_definite():
     np.testing.assert_allclose(
         np.mean(x**2, axis=-1), np.abs(h) ** 2 * np.trapezoid(g, f) * np.ones((2, 1)), rtol=1e-10
     )
+
+
+def test_a_rank_one_realisation_changes_continuously_with_its_target():
+    """The eigen-factor of a semi-definite bin is unique only up to each eigenvector's phase;
+    turned so that its largest entry is real and positive, the realisation with the same
+    random numbers is continuous in the target: a rank-one target times c² realises c times
+    the same history (1e-10), and one whose shape h is perturbed by 1e-9 moves by ~1e-9 (bound
+    1e-6 of the peak; an arbitrary phase per bin would move it by O(1))."""
+    f, g = _peak_with_tiny_tail()
+    rng = np.random.default_rng(5)
+    h = np.array([[1.0], [0.5 + 0.3j], [-2.0]]) * np.exp(1j * np.linspace(0, 3, f.size))
+    s = np.einsum("if,jf,f->ijf", h, np.conj(h), g)
+    x = realise_psd(f, s, 4096, 2.5e-4, np.random.default_rng(3))
+    scaled = realise_psd(f, 2.25 * s, 4096, 2.5e-4, np.random.default_rng(3))
+    np.testing.assert_allclose(scaled, 1.5 * x, rtol=0, atol=1e-10 * np.abs(x).max())
+    h2 = h * (1 + 1e-9 * (rng.standard_normal(h.shape) + 1j * rng.standard_normal(h.shape)))
+    s2 = np.einsum("if,jf,f->ijf", h2, np.conj(h2), g)
+    x2 = realise_psd(f, s2, 4096, 2.5e-4, np.random.default_rng(3))
+    assert np.abs(x2 - x).max() < 1e-6 * np.abs(x).max()
