@@ -172,6 +172,11 @@ def maximax_psd(
     -------
     MaximaxPSD
         ``psd`` shape (..., n_f), ``window_psd`` (..., n_windows, n_f) [unit²/Hz].
+
+    Notes
+    -----
+    The segments are gathered at once: memory ~ 16 bytes × (...) × n_windows × n_averages ×
+    n_seg (a launch: 42 histories × 8 windows × 800 samples, 4 MB).
     """
     x = np.asarray(history, dtype=float)
     if x.ndim < 1 or x.shape[-1] < 2:
