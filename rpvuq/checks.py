@@ -59,13 +59,15 @@ def _is_bool(value: Any) -> bool:
 @dataclass(frozen=True)
 class Real:
     """A finite real number, optionally bounded; ints (and numpy scalars) are accepted, bools
-    are not."""
+    are not. ``or_zero``: 0 is accepted besides the range (a density or a point mass that is
+    either absent or physical, never subnormal)."""
 
     lo: float | None = None
     hi: float | None = None
     lo_open: bool = False
     hi_open: bool = False
     unit: str = ""
+    or_zero: bool = False
 
     def describe(self) -> str:
         if self.lo is not None and self.hi is not None:
@@ -79,6 +81,8 @@ class Real:
             text = f"a number {'<' if self.hi_open else '<='} {self.hi:g}"
         else:
             text = "a finite number"
+        if self.or_zero:
+            text = f"0 or {text}"
         return f"{text} [{self.unit}]" if self.unit else text
 
     def check(self, value: Any, name: str) -> float:
@@ -91,6 +95,8 @@ class Real:
             raise out_of_range(name, value, self.describe()) from None
         if not math.isfinite(number):
             raise out_of_range(name, value, self.describe())
+        if self.or_zero and number == 0.0:
+            return number
         too_low = self.lo is not None and (number <= self.lo if self.lo_open else number < self.lo)
         too_high = self.hi is not None and (number >= self.hi if self.hi_open else number > self.hi)
         if too_low or too_high:

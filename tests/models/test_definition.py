@@ -88,6 +88,10 @@ stiffness = [1.0e7, "2.0e7 * stiff", 3.0e7]
 [[fixed]]
 point = "root"
 dofs = ["ux", "uy", "uz", "rx", "ry", "rz"]
+
+[[rigid_links]]
+master = "root"
+slaves = ["post_1"]
 """
 
 
@@ -129,7 +133,9 @@ def test_parameters_enter_where_they_are_named(tmp_path):
     assert heavy.structure.springs.stiffness.tolist() == [1.0e7, 6.0e7, 3.0e7]
     with pytest.raises(ConfigError, match=r"parameters\['nosuch'\].*accepted: heavy, stiff"):
         d.build({"nosuch": 1.0})
-    with pytest.raises(ConfigError, match=r"parameters\['heavy'\] = -1.0: expected a number > 0"):
+    with pytest.raises(
+        ConfigError, match=r"parameters\['heavy'\] = -1.0 is out of range: expected a number > 0"
+    ):
         d.build({"heavy": -1.0})
 
 
@@ -255,7 +261,11 @@ def test_rail_line_reads_the_rail_dofs():
     [
         ('name = "frame"', 'name = "frame"\ncolour = "red"', "model.colour: unknown key"),
         ('rho = "7850.0 * heavy"', "rho = -7850.0", "materials.steel.rho = -7850.0"),
-        ("A = 1.0e-3", "A = 0.0", "sections.tube.A = 0.0 is out of range: expected a number > 0"),
+        (
+            "A = 1.0e-3",
+            "A = 0.0",
+            "sections.tube.A = 0.0 is out of range: expected a number in [1e-10, 100] [m²]",
+        ),
         ("A = 1.0e-3", 'A = "1.0e-3 * nosuch"', "parameter 'nosuch' is not defined"),
         ("A = 1.0e-3", 'A = "1.0e-3 + stiff"', "sections.tube.A = '1.0e-3 + stiff'"),
         ('material = "steel"', 'material = "wood"', "sections.tube.material = 'wood': no such"),
@@ -329,7 +339,8 @@ def test_missing_file_and_syntax_error(tmp_path):
         (
             "tip = [2.0, 1.5, 0.0]",
             "tip = [2.0, 1.5]",
-            "points.tip = [2.0, 1.5]: expected an array of 3 numbers [m], got an array of length 2",
+            "points.tip = [2.0, 1.5]: expected an array of 3 numbers (a number in [-10000, 10000] "
+            "[m]), got an array of length 2",
         ),
     ],
 )
@@ -392,6 +403,12 @@ name = "right"
 section = "bar"
 points = ["c", "d"]
 elements = 4
+
+[[members]]
+name = "cross"
+section = "bar"
+points = ["a", "c"]
+elements = 1
 """
 
 
@@ -426,6 +443,10 @@ extends = "base.toml"
 
 [points]
 wheel = [0.0, 0.45, 0.0]
+
+[[rigid_links]]
+master = "a"
+slaves = ["wheel"]
 
 [[wheels]]
 name = "port_top_rear"
@@ -530,6 +551,7 @@ def test_side_rail_must_be_outboard(tmp_path):
     text = RAIL_BASE.replace("c = [0.0, -0.45, 0.0]\nd = [4.0, -0.45, 0.0]", "")
     text = text.replace('[[members]]\nname = "right"', '[[members]]\nname = "guide"')
     text = text.replace('points = ["c", "d"]', 'points = ["e", "f"]')
+    text = text.replace('points = ["a", "c"]', 'points = ["a", "e"]')
     text = text.replace("[points]\n", "[points]\ne = [0.0, 0.40, -0.1]\nf = [4.0, 0.40, -0.1]\n")
     text += '\n[[rails]]\nname = "port_top"\nmember = "left"\n'
     text += '\n[[rails]]\nname = "port_side"\nmember = "guide"\n'

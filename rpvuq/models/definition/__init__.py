@@ -12,6 +12,16 @@ key path, e.g. ``sections.wing.Iy``, ``members[3].elements``, and the accepted r
 a :class:`ModelDefinition`; :meth:`ModelDefinition.build` evaluates the parameters and builds the
 :class:`BodyModel`.
 
+Entry checks beyond the types (:mod:`rpvuq.models.definition.checks` holds the figures):
+every value lies in a physical range (moduli in [1e3, 1e13] Pa, densities 0 or in [0.1, 1e6]
+kg/m³, thicknesses in [1 µm, 1 m], coordinates within 10 km, ...), a value with parameters at
+their nominal values and at their calibration bounds, and again for parameters given to
+:meth:`ModelDefinition.build`; the definition expands to at most ``MAX_NODES`` nodes,
+``MAX_ELEMENTS`` elements and ``MAX_ENTRIES`` repeated entries, counted before the nodes are
+made; and the model is one body: a part sharing no node with the rest (through members, panels,
+rigid links and springs between points) must be held to the ground, and a point joined to
+nothing must have its six dofs fixed, else it would add rigid-body modes.
+
 File layout (every table optional unless said)
 ----------------------------------------------
 ``[model]`` (required)
@@ -25,7 +35,7 @@ File layout (every table optional unless said)
     ``name = value`` or ``name = {value = v, lower = lo, upper = hi}`` (bounds for calibration,
     0 < lo <= v <= hi). Values > 0.
 ``[materials.NAME]``
-    ``E``, ``G`` [Pa] > 0 and ``rho`` [kg/m³] >= 0 (values).
+    ``E``, ``G`` [Pa] and ``rho`` [kg/m³] (values).
 ``[sections.NAME]``
     ``material``, ``A`` [m²], ``Iy``, ``Iz``, ``J`` [m⁴] (values > 0), ``added_mass_per_length``
     [kg/m] >= 0 (value, default 0: non-structural mass spread along the member). The added

@@ -10,9 +10,9 @@ from typing import Any
 
 import numpy as np
 
+from rpvuq.checks import Integer, Real, Text, bad_type
 from rpvuq.errors import ConfigError
 from rpvuq.errors import show_value as _show
-from rpvuq.errors import type_name as _type_name
 from rpvuq.fe.dofs import DOF_NAMES
 
 __all__ = ["Expression"]
@@ -24,11 +24,68 @@ _MAX_SERIES = 10_000
 
 
 # --------------------------------------------------------------------------------------------
-# checking helpers
+# physical ranges (checked at entry, so that no value a file can hold overflows in the build)
+
+#: Elastic moduli E, G and the ply moduli [Pa]: from soft foam and honeycomb cores (the bundled
+#: honeycomb has E1 = 1 MPa, G12 = 0.1 MPa) to above diamond's 1.2 TPa.
+MODULUS = Real(1e3, 1e13, unit="Pa")
+#: Densities [kg/m³]: 0 (a massless member) or from the lightest aerogels to 1e6, above
+#: osmium's 22,590 (an effective density may carry smeared non-structural mass).
+DENSITY = Real(0.1, 1e6, unit="kg/m³", or_zero=True)
+#: Section area [m²] (a 0.01 mm wire to a 10 m × 10 m solid).
+AREA = Real(1e-10, 100.0, unit="m²")
+#: Second moments of area and the torsion constant [m⁴] (same span, I ~ A²/12).
+INERTIA = Real(1e-21, 1e3, unit="m⁴")
+#: Non-structural mass along a member [kg/m].
+LINE_MASS = Real(0.0, 1e6, unit="kg/m")
+#: Shell and ply thickness [m] (1 µm to 1 m).
+THICKNESS = Real(1e-6, 1.0, unit="m")
+#: Point mass [kg] and its inertia [kg m²]: 0, or from 1 mg to 100,000 t.
+POINT_MASS = Real(1e-6, 1e8, unit="kg", or_zero=True)
+POINT_INERTIA = Real(1e-12, 1e12, unit="kg m²", or_zero=True)
+#: Spring stiffness [N/m or N m/rad] (a penalty spring of 1e15 is stiffer than any joint) and
+#: damping [N s/m].
+STIFFNESS = Real(0.0, 1e15, unit="N/m or N m/rad")
+DAMPING = Real(0.0, 1e12, unit="N s/m")
+#: Point coordinates [m]: within 10 km of the origin (the launcher is 16 m long).
+COORDINATE = Real(-1e4, 1e4, unit="m")
+#: Components of a direction (orientation, normal) [-]: the vector is normalised, its length
+#: squared must neither overflow nor vanish.
+DIRECTION = Real(-1e6, 1e6, unit="-")
+#: Shortest frame element [m] (a member segment over its element count).
+MIN_ELEMENT_LENGTH = 1e-6
+
+# --------------------------------------------------------------------------------------------
+# size caps (checked before the arrays of a model are allocated)
+
+#: Most nodes a model may expand to (points, series, member and panel nodes). 6 dofs each:
+#: 60,000 dofs, ten times the bundled shell RPV+shuttle (1,055 nodes, 6,330 dofs). Sparse
+#: K and M then hold ~1e7 entries (~0.2 GB with their indices) and one shift-invert factor
+#: of K - σM takes seconds; the dense solver (n² doubles per matrix: 29 GB at 60,000 dofs) is
+#: only used up to 6,000 free dofs (rpvuq.fe.modal).
+MAX_NODES = 10_000
+#: Most frame plus shell elements a model may hold (a shell mesh has about one element per
+#: node; a frame chain one per node).
+MAX_ELEMENTS = 20_000
+#: Most entries a definition may expand to over all its repeated (``i = [...]``) entries of
+#: masses, springs, rigid links, fixed dofs, rails, wheels and surface patches.
+MAX_ENTRIES = 100_000
+
+
+def size_error(where: str, what: str, total: int, cap: int, why: str) -> ConfigError:
+    """The error for a definition that expands past a size cap."""
+    return ConfigError(
+        f"{where}: the model would have {total:,} {what}; accepted: at most {cap:,} {what} "
+        f"in a model ({why})"
+    )
+
+
+# --------------------------------------------------------------------------------------------
+# checking helpers (the shared rules of rpvuq.checks, with key paths as names)
 
 
 def _err(path: str, value: Any, expected: str) -> ConfigError:
-    return ConfigError(f"{path} = {_show(value)}: expected {expected}, got {_type_name(value)}")
+    return bad_type(path, value, expected)
 
 
 def _keys(data: Any, path: str, required: tuple[str, ...], optional: tuple[str, ...]) -> dict:
@@ -47,41 +104,23 @@ def _keys(data: Any, path: str, required: tuple[str, ...], optional: tuple[str, 
     return dict(data)
 
 
-def _real(value: Any, path: str, *, lo=None, lo_open=False, unit="") -> float:
-    text = "a finite number"
-    if lo is not None:
-        text = f"a number {'>' if lo_open else '>='} {lo:g}"
-    if unit:
-        text += f" [{unit}]"
-    if isinstance(value, bool) or not isinstance(value, int | float):
-        raise _err(path, value, text)
-    x = float(value)
-    if not math.isfinite(x) or (lo is not None and (x <= lo if lo_open else x < lo)):
-        raise ConfigError(f"{path} = {_show(value)} is out of range: expected {text}")
-    return x
+def _real(value: Any, path: str, *, lo=None, lo_open=False, hi=None, unit="") -> float:
+    return Real(lo, hi, lo_open=lo_open, unit=unit).check(value, path)
 
 
 def _integer(value: Any, path: str, lo: int, hi: int) -> int:
-    text = f"an integer in [{lo}, {hi}]"
-    if isinstance(value, bool) or not isinstance(value, int):
-        raise _err(path, value, text)
-    if not lo <= value <= hi:
-        raise ConfigError(f"{path} = {_show(value)} is out of range: expected {text}")
-    return int(value)
+    return Integer(lo, hi).check(value, path)
 
 
 def _text(value: Any, path: str, pattern=_NAME, what="a name (letters, digits, _)") -> str:
-    if not isinstance(value, str):
-        raise _err(path, value, what)
-    if not pattern.fullmatch(value):
-        raise ConfigError(f"{path} = {_show(value)} is not accepted: expected {what}")
-    return value
+    return Text(pattern, what).check(value, path)
 
 
-def _vector(value: Any, path: str, unit="m") -> np.ndarray:
+def _vector(value: Any, path: str, rule: Real = COORDINATE) -> np.ndarray:
+    """Three numbers, each checked by ``rule`` (a coordinate [m] unless said)."""
     if not isinstance(value, list) or len(value) != 3:
-        raise _err(path, value, f"an array of 3 numbers [{unit}]")
-    return np.array([_real(v, f"{path}[{k}]", unit=unit) for k, v in enumerate(value)])
+        raise _err(path, value, f"an array of 3 numbers ({rule.describe()})")
+    return np.array([rule.check(v, f"{path}[{k}]") for k, v in enumerate(value)])
 
 
 def _dofs(value: Any, path: str) -> list[int]:
@@ -110,11 +149,18 @@ class Expression:
         Parameter names multiplied in.
     text : str
         The source text (for messages).
+    path : str
+        The key path it was read from (for messages).
+    rule : Real or None
+        The physical range its value must stay in (checked at entry, at the parameters'
+        calibration bounds and for overridden parameter values: :meth:`checked`).
     """
 
     coefficient: float
     names: tuple[str, ...] = ()
     text: str = ""
+    path: str = ""
+    rule: Real | None = None
 
     def value(self, parameters: Mapping[str, float]) -> float:
         """The value with ``parameters`` (a mapping that holds every name)."""
@@ -123,12 +169,30 @@ class Expression:
             out *= parameters[n]
         return out
 
+    def checked(self, parameters: Mapping[str, float], where: str = "") -> float:
+        """:meth:`value`, or a ConfigError naming the key path when it leaves :attr:`rule`
+        (``where`` says with which parameters, e.g. "with the parameters at their lower
+        bounds")."""
+        out = self.value(parameters)
+        if self.rule is not None and not self.names:
+            return self.rule.check(out, self.path)
+        if self.rule is not None:
+            try:
+                self.rule.check(out, "value")
+            except ConfigError:
+                raise ConfigError(
+                    f"{self.path} = {_show(self.text)} evaluates to {out!r}{where} and is out "
+                    f"of range: expected {self.rule.describe()}"
+                ) from None
+        return out
 
-def _expression(value: Any, path: str, known: Mapping, *, lo=0.0, lo_open=False, unit=""):
-    """A number or a ``"factor * factor"`` string of numbers and parameter names."""
+
+def _expression(value: Any, path: str, known: Mapping, rule: Real):
+    """A number or a ``"factor * factor"`` string of numbers and parameter names, checked by
+    ``rule`` at the nominal parameter values and at their lower and upper bounds (a product of
+    positive parameters is monotone in each, so the range over the bounds lies between)."""
     if not isinstance(value, str):
-        x = _real(value, path, lo=lo, lo_open=lo_open, unit=unit)
-        return Expression(x, (), repr(value))
+        return Expression(rule.check(value, path), (), repr(value), path, rule)
     coef, names = 1.0, []
     for factor in value.split("*"):
         factor = factor.strip()
@@ -150,11 +214,15 @@ def _expression(value: Any, path: str, known: Mapping, *, lo=0.0, lo_open=False,
                 "joined by '*', each a number or a parameter name"
             )
         coef *= number
-    expr = Expression(coef, tuple(names), value)
-    check = expr.value({n: known[n].value for n in names})
-    text = f"a value {'>' if lo_open else '>='} {lo:g}" + (f" [{unit}]" if unit else "")
-    if lo is not None and (check <= lo if lo_open else check < lo):
-        raise ConfigError(f"{path} = {_show(value)} evaluates to {check!r}: expected {text}")
+    expr = Expression(coef, tuple(names), value, path, rule)
+    expr.checked({n: known[n].value for n in names})
+    if names:
+        expr.checked(
+            {n: known[n].lower for n in names}, " with the parameters at their lower bounds"
+        )
+        expr.checked(
+            {n: known[n].upper for n in names}, " with the parameters at their upper bounds"
+        )
     return expr
 
 

@@ -8,6 +8,7 @@ from pathlib import Path
 
 import numpy as np
 
+from rpvuq.checks import Real
 from rpvuq.errors import ConfigError
 from rpvuq.fe.dofs import DOFS_PER_NODE, RY, RZ, UY, UZ
 from rpvuq.fe.shape import BeamLine
@@ -16,6 +17,8 @@ from rpvuq.models.body import BodyModel, Rail, Surface, Wheel, rail_of_wheel
 from rpvuq.models.definition.panels import panel_areas, shell_section
 
 __all__ = ["ModelDefinition", "Parameter", "wheel_normal"]
+
+POSITIVE = Real(0.0, lo_open=True)
 
 
 @dataclass(frozen=True)
@@ -105,6 +108,7 @@ class ModelDefinition:
     ply_materials: dict = field(default_factory=dict)
     shell_sections: dict = field(default_factory=dict)
     panels: list = field(default_factory=list)
+    expressions: tuple = field(default=())
 
     # ---------------------------------------------------------------------------------------
     def parameter_values(self, parameters: Mapping[str, float] | None = None) -> dict:
@@ -117,9 +121,12 @@ class ModelDefinition:
                     f"parameters[{key!r}]: not a parameter of model {self.name!r}; accepted: "
                     + ", ".join(sorted(values))
                 )
-            if isinstance(v, bool) or not (np.isfinite(v) and v > 0):
-                raise ConfigError(f"parameters[{key!r}] = {v!r}: expected a number > 0")
-            values[key] = float(v)
+            values[key] = POSITIVE.check(v, f"parameters[{key!r}]")
+        if parameters:  # every value stays in its physical range (checked at entry otherwise)
+            given = ", ".join(f"{k} = {v!r}" for k, v in parameters.items())
+            for expression in self.expressions:
+                if set(expression.names) & set(parameters):
+                    expression.checked(values, f" with {given}")
         return values
 
     def element_arrays(self, parameters: Mapping[str, float] | None = None) -> dict:

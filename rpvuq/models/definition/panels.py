@@ -32,19 +32,36 @@ from collections.abc import Mapping
 from typing import Any
 
 import numpy as np
-from scipy.spatial import cKDTree
 
+from rpvuq.checks import Real
 from rpvuq.errors import ConfigError
 from rpvuq.errors import show_value as _show
 from rpvuq.fe.laminate import Ply, laminate_section
 from rpvuq.fe.shell import DEFAULT_DRILLING, shell_frame
-from rpvuq.models.definition.checks import _err, _integer, _keys, _real, _text, _vector
+from rpvuq.models.definition.checks import (
+    DENSITY,
+    DIRECTION,
+    MODULUS,
+    THICKNESS,
+    _err,
+    _integer,
+    _keys,
+    _real,
+    _text,
+    _vector,
+)
 
 __all__ = ["panel_areas", "shell_section"]
 
 _MAX_PANEL_ELEMENTS = 200
 _MERGE_TOL = 1e-9
 _PLY_KEYS = ("E1", "E2", "G12", "G13", "G23", "nu12", "rho")
+#: The major Poisson ratio of a ply [-] (``nu12² E2/E1 < 1`` is checked besides).
+POISSON = Real(-1e3, 1e3, unit="-")
+#: A ply angle [deg].
+ANGLE = Real(-360.0, 360.0, unit="deg")
+#: The drilling-stiffness factor of a panel (default 0.05, :mod:`rpvuq.fe.shell`).
+DRILLING = Real(0.0, 100.0, lo_open=True)
 
 
 def read_ply_materials(builder, f: str, table: Any) -> None:
@@ -59,9 +76,9 @@ def read_ply_materials(builder, f: str, table: Any) -> None:
         spec = _keys(spec, p, _PLY_KEYS, ())
         out = {}
         for key in ("E1", "E2", "G12", "G13", "G23"):
-            out[key] = builder.expr(spec[key], f"{p}.{key}", lo_open=True, unit="Pa")
-        out["rho"] = builder.expr(spec["rho"], f"{p}.rho", unit="kg/m³")
-        out["nu12"] = _real(spec["nu12"], f"{p}.nu12")
+            out[key] = builder.expr(spec[key], f"{p}.{key}", MODULUS)
+        out["rho"] = builder.expr(spec["rho"], f"{p}.rho", DENSITY)
+        out["nu12"] = POISSON.check(spec["nu12"], f"{p}.nu12")
         e1, e2 = (
             out[k].value({n: q.value for n, q in builder.parameters.items()}) for k in ("E1", "E2")
         )
@@ -100,10 +117,8 @@ def read_shell_sections(builder, f: str, table: Any) -> None:
                 plies.append(
                     {
                         "ply": material,
-                        "thickness": builder.expr(
-                            ply["thickness"], f"{q}.thickness", lo_open=True, unit="m"
-                        ),
-                        "angle": _real(ply.get("angle", 0.0), f"{q}.angle", unit="deg"),
+                        "thickness": builder.expr(ply["thickness"], f"{q}.thickness", THICKNESS),
+                        "angle": ANGLE.check(ply.get("angle", 0.0), f"{q}.angle"),
                     }
                 )
             section = {"layup": plies}
@@ -124,9 +139,7 @@ def read_shell_sections(builder, f: str, table: Any) -> None:
                 )
             section = {
                 "material": material,
-                "thickness": builder.expr(
-                    spec["thickness"], f"{p}.thickness", lo_open=True, unit="m"
-                ),
+                "thickness": builder.expr(spec["thickness"], f"{p}.thickness", THICKNESS),
             }
         kappa = _real(
             spec.get("shear_correction", 5.0 / 6.0), f"{p}.shear_correction", lo=0.0, lo_open=True
@@ -160,14 +173,18 @@ def shell_section(spec: dict, materials: dict, ply_materials: dict, values: Mapp
     return laminate_section(plies, spec["shear_correction"])
 
 
-def _mesh_nodes(builder, points: np.ndarray, tol: float, part: str) -> np.ndarray:
-    """Node numbers of ``points`` (m, 3): an existing node within ``tol`` [m], else a new one."""
+def _mesh_nodes(builder, points: np.ndarray, tol: float, part: str, path: str) -> np.ndarray:
+    """Node numbers of ``points`` (m, 3): an existing node within ``tol`` [m], else a new one
+    (refused, naming ``path``, past the model's node cap)."""
     out = np.empty(len(points), dtype=np.int64)
     found = np.zeros(len(points), dtype=bool)
     if builder.coords:
+        from scipy.spatial import cKDTree  # lazy: scipy.spatial only for models with panels
+
         dist, near = cKDTree(np.asarray(builder.coords)).query(points, distance_upper_bound=tol)
         found = np.isfinite(dist)
         out[found] = near[found]
+    builder.reserve(path, nodes=int(np.count_nonzero(~found)))
     for k in np.flatnonzero(~found):  # new nodes, numbered in mesh order
         builder.coords.append(points[k])
         builder.node_part.append(part)
@@ -199,12 +216,13 @@ def read_panel(builder, entry: Any, p: str, part: str) -> None:
     n1, n2 = (
         _integer(c, f"{p}.elements[{k}]", 1, _MAX_PANEL_ELEMENTS) for k, c in enumerate(counts)
     )
+    builder.reserve(f"{p}.elements", elements=n1 * n2)
     orientation = np.zeros(3)
     if "orientation" in entry:
-        orientation = _vector(entry["orientation"], f"{p}.orientation", unit="-")
+        orientation = _vector(entry["orientation"], f"{p}.orientation", DIRECTION)
         if not np.any(orientation):
             raise ConfigError(f"{p}.orientation: expected a non-zero vector")
-    drilling = _real(entry.get("drilling", DEFAULT_DRILLING), f"{p}.drilling", lo=0.0, lo_open=True)
+    drilling = DRILLING.check(entry.get("drilling", DEFAULT_DRILLING), f"{p}.drilling")
     xa, xb, xc, xd = (np.asarray(builder.coords[c], dtype=float) for c in corners)
     try:
         shell_frame(np.array([xa, xb, xc, xd]), orientation)
@@ -218,7 +236,7 @@ def read_panel(builder, entry: Any, p: str, part: str) -> None:
     s_, t_ = np.meshgrid(np.arange(n1 + 1) / n1, np.arange(n2 + 1) / n2, indexing="ij")
     s_, t_ = s_.ravel()[:, None], t_.ravel()[:, None]
     points = (1 - s_) * (1 - t_) * xa + s_ * (1 - t_) * xb + s_ * t_ * xc + (1 - s_) * t_ * xd
-    grid = _mesh_nodes(builder, points, tol, part).reshape(n1 + 1, n2 + 1)
+    grid = _mesh_nodes(builder, points, tol, part, f"{p}.elements").reshape(n1 + 1, n2 + 1)
     grid[0, 0], grid[-1, 0], grid[-1, -1], grid[0, -1] = corners
     conn = np.column_stack(
         [grid[:-1, :-1].ravel(), grid[1:, :-1].ravel(), grid[1:, 1:].ravel(), grid[:-1, 1:].ravel()]
@@ -237,6 +255,7 @@ def read_panel(builder, entry: Any, p: str, part: str) -> None:
             "orientation": orientation,
             "drilling": drilling,
             "part": part,
+            "path": p,
         }
     )
 

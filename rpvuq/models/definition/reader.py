@@ -9,6 +9,7 @@ from typing import Any
 
 import numpy as np
 
+from rpvuq.checks import Real
 from rpvuq.errors import ConfigError
 from rpvuq.errors import show_value as _show
 from rpvuq.fe.dofs import DOFS_PER_NODE
@@ -18,6 +19,21 @@ from rpvuq.models.body import RAILS, WHEELS
 from rpvuq.models.definition.checks import (
     _MAX_ELEMENTS_PER_SEGMENT,
     _SERIES_NAME,
+    AREA,
+    COORDINATE,
+    DAMPING,
+    DENSITY,
+    DIRECTION,
+    INERTIA,
+    LINE_MASS,
+    MAX_ELEMENTS,
+    MAX_ENTRIES,
+    MAX_NODES,
+    MIN_ELEMENT_LENGTH,
+    MODULUS,
+    POINT_INERTIA,
+    POINT_MASS,
+    STIFFNESS,
     _dofs,
     _err,
     _expression,
@@ -28,6 +44,7 @@ from rpvuq.models.definition.checks import (
     _subst,
     _text,
     _vector,
+    size_error,
 )
 from rpvuq.models.definition.model import ModelDefinition, Parameter
 from rpvuq.models.definition.panels import (
@@ -63,6 +80,14 @@ _TOP_KEYS = (
 
 #: Largest model definition file accepted [bytes] (the bundled shell RPV is about 60 kB).
 MAX_MODEL_BYTES = 8 * 2**20
+#: A model's target mass [kg] and target frequencies [Hz].
+TARGET_MASS = Real(0.0, 1e8, lo_open=True, unit="kg")
+TARGET_FREQUENCY = Real(1e-3, 1e5, unit="Hz")
+_WHY_NODES = (
+    f"6 dofs each, {6 * MAX_NODES:,} dofs: ten times the bundled shell RPV+shuttle; the sparse "
+    "eigen-solution's factor grows faster than the dofs"
+)
+_WHY_ELEMENTS = "the element matrices are assembled in memory before the eigen-solution"
 
 
 def _load_toml(path: Path) -> dict:
@@ -116,6 +141,7 @@ class _Builder:
         self.coords: list[np.ndarray] = []
         self.node_part: list[str] = []
         self.points: dict[str, int] = {}
+        self.point_paths: dict[str, str] = {}
         self.members: list[dict] = []
         self.ply_materials: dict[str, dict] = {}
         self.shell_sections: dict[str, dict] = {}
@@ -128,6 +154,9 @@ class _Builder:
         self.wheels: list[dict] = []
         self.surface: list[tuple] = []
         self.parts: list[str] = []
+        self.expressions: list = []
+        self.n_elements = 0
+        self.n_entries = 0
 
     # -- helpers --------------------------------------------------------------------------
     def node_of(self, value: Any, path: str) -> int:
@@ -136,15 +165,30 @@ class _Builder:
             raise ConfigError(f"{path} = {_show(value)}: no such point")
         return self.points[name]
 
+    def reserve(self, path: str, nodes: int = 0, elements: int = 0):
+        """Refuse (naming ``path``) ``nodes`` more nodes and ``elements`` more elements when the
+        model would pass :data:`MAX_NODES` or :data:`MAX_ELEMENTS`; called before they are
+        allocated."""
+        if len(self.coords) + nodes > MAX_NODES:
+            raise size_error(path, "nodes", len(self.coords) + nodes, MAX_NODES, _WHY_NODES)
+        if self.n_elements + elements > MAX_ELEMENTS:
+            total = self.n_elements + elements
+            raise size_error(path, "elements", total, MAX_ELEMENTS, _WHY_ELEMENTS)
+        self.n_elements += elements
+
     def add_point(self, name: str, xyz: np.ndarray, part: str, path: str):
+        self.reserve(path, nodes=1)
         if name in self.points:
             raise ConfigError(f"{path}: point {name!r} is defined twice")
         self.points[name] = len(self.coords)
+        self.point_paths[name] = path
         self.coords.append(xyz)
         self.node_part.append(part)
 
-    def expr(self, value, path, **kw):
-        return _expression(value, path, self.parameters, **kw)
+    def expr(self, value, path, rule):
+        out = _expression(value, path, self.parameters, rule)
+        self.expressions.append(out)
+        return out
 
     # -- tables ---------------------------------------------------------------------------
     def read(self, path: Path, data: dict, part: str):
@@ -159,7 +203,7 @@ class _Builder:
         read_ply_materials(self, f, data.get("ply_materials", {}))
         read_shell_sections(self, f, data.get("shell_sections", {}))
         self._points(f, data.get("points", {}), data.get("point_series", []), part)
-        for key, reader in (
+        readers = (
             ("members", self._member),
             ("panels", self._panel),
             ("masses", self._mass),
@@ -169,7 +213,8 @@ class _Builder:
             ("rails", self._rail),
             ("wheels", self._wheel),
             ("surface", self._surface),
-        ):
+        )
+        for key, _ in readers:  # the entries with their repeats, counted before any is read
             entries = data.get(key, [])
             if not isinstance(entries, list):
                 raise _err(f"{f} {key}", entries, f"an array of tables [[{key}]]")
@@ -177,6 +222,15 @@ class _Builder:
                 where = f"{f} {key}[{k}]"
                 if not isinstance(entry, Mapping):
                     raise _err(where, entry, "a table")
+                self.n_entries += len(_series(entry, where))
+                if self.n_entries > MAX_ENTRIES:
+                    why = "members, panels, masses, springs, ... counted with their repeats"
+                    total = self.n_entries
+                    raise size_error(f"{where}.i", "entries", total, MAX_ENTRIES, why)
+        for key, reader in readers:
+            entries = data.get(key, [])
+            for k, entry in enumerate(entries):
+                where = f"{f} {key}[{k}]"
                 for i, sub in _series(entry, where):
                     item = {a: _subst(b, i) for a, b in entry.items() if a != "i"}
                     reader(item, sub, part)
@@ -214,9 +268,9 @@ class _Builder:
                 raise ConfigError(f"{p}: material {name!r} is defined twice")
             spec = _keys(spec, p, ("E", "G", "rho"), ())
             self.materials[name] = {
-                "E": self.expr(spec["E"], f"{p}.E", lo_open=True, unit="Pa"),
-                "G": self.expr(spec["G"], f"{p}.G", lo_open=True, unit="Pa"),
-                "rho": self.expr(spec["rho"], f"{p}.rho", unit="kg/m³"),
+                "E": self.expr(spec["E"], f"{p}.E", MODULUS),
+                "G": self.expr(spec["G"], f"{p}.G", MODULUS),
+                "rho": self.expr(spec["rho"], f"{p}.rho", DENSITY),
             }
 
     def _sections(self, f, table):
@@ -235,10 +289,10 @@ class _Builder:
                     + ", ".join(sorted(self.materials))
                 )
             sec = {"material": material}
-            for key, unit in (("A", "m²"), ("Iy", "m⁴"), ("Iz", "m⁴"), ("J", "m⁴")):
-                sec[key] = self.expr(spec[key], f"{p}.{key}", lo_open=True, unit=unit)
+            for key, rule in (("A", AREA), ("Iy", INERTIA), ("Iz", INERTIA), ("J", INERTIA)):
+                sec[key] = self.expr(spec[key], f"{p}.{key}", rule)
             sec["added_mass_per_length"] = self.expr(
-                spec.get("added_mass_per_length", 0.0), f"{p}.added_mass_per_length", unit="kg/m"
+                spec.get("added_mass_per_length", 0.0), f"{p}.added_mass_per_length", LINE_MASS
             )
             self.sections[name] = sec
 
@@ -260,7 +314,14 @@ class _Builder:
             start = _vector(entry["start"], f"{p}.start")
             step = _vector(entry["step"], f"{p}.step")
             indices = _series(entry, p)
-            first = indices[0][0]
+            first, last = indices[0][0], indices[-1][0]
+            end = start + (last - first) * step
+            if np.max(np.abs(end)) > COORDINATE.hi:
+                raise ConfigError(
+                    f"{p}: the last point of the series lies at {end.tolist()}; accepted: "
+                    f"coordinates {COORDINATE.describe()}"
+                )
+            self.reserve(f"{p}.i", nodes=len(indices))
             for i, _ in indices:
                 self.add_point(name.replace("{i}", str(i)), start + (i - first) * step, part, p)
 
@@ -298,9 +359,10 @@ class _Builder:
             ]
         else:
             counts = [_integer(counts, f"{p}.elements", 1, _MAX_ELEMENTS_PER_SEGMENT)] * n_seg
+        self.reserve(f"{p}.elements", nodes=sum(counts) - n_seg, elements=sum(counts))
         orientation = np.zeros(3)
         if "orientation" in entry:
-            orientation = _vector(entry["orientation"], f"{p}.orientation", unit="-")
+            orientation = _vector(entry["orientation"], f"{p}.orientation", DIRECTION)
             if not np.any(orientation):
                 raise ConfigError(f"{p}.orientation: expected a non-zero vector")
         chain = [chain_points[0]]
@@ -309,6 +371,12 @@ class _Builder:
             length = float(np.linalg.norm(xb - xa))
             if length <= 0:
                 raise ConfigError(f"{p}.points[{k}..{k + 1}]: the two points coincide")
+            if length / counts[k] < MIN_ELEMENT_LENGTH:
+                raise ConfigError(
+                    f"{p}.elements: segment {k} ({length:.4g} m) in {counts[k]} elements of "
+                    f"{length / counts[k]:.3g} m; accepted: elements of at least "
+                    f"{MIN_ELEMENT_LENGTH:g} m"
+                )
             axis = (xb - xa) / length
             if np.any(orientation) and np.linalg.norm(np.cross(axis, orientation)) < 1e-8 * (
                 np.linalg.norm(orientation)
@@ -327,25 +395,26 @@ class _Builder:
                 "nodes": np.array(chain, dtype=np.int64),
                 "orientation": orientation,
                 "part": part,
+                "path": p,
             }
         )
 
     def _mass(self, entry, p, part):
         entry = _keys(entry, p, ("point", "mass"), ("inertia",))
         node = self.node_of(entry["point"], f"{p}.point")
-        mass = self.expr(entry["mass"], f"{p}.mass", unit="kg")
+        mass = self.expr(entry["mass"], f"{p}.mass", POINT_MASS)
         inertia = entry.get("inertia", [0.0, 0.0, 0.0])
         if not isinstance(inertia, list) or len(inertia) != 3:
             raise _err(f"{p}.inertia", inertia, "an array [Ixx, Iyy, Izz] of values [kg m²]")
-        inertia = [self.expr(v, f"{p}.inertia[{k}]", unit="kg m²") for k, v in enumerate(inertia)]
+        inertia = [self.expr(v, f"{p}.inertia[{k}]", POINT_INERTIA) for k, v in enumerate(inertia)]
         self.masses.append({"node": node, "mass": mass, "inertia": inertia})
 
-    def _per_dof(self, value, path, n, unit):
+    def _per_dof(self, value, path, n, rule):
         if isinstance(value, list):
             if len(value) != n:
-                raise _err(path, value, f"one value or an array of {n} values [{unit}]")
-            return [self.expr(v, f"{path}[{k}]", unit=unit) for k, v in enumerate(value)]
-        return [self.expr(value, path, unit=unit)] * n
+                raise _err(path, value, f"one value or an array of {n} values [{rule.unit}]")
+            return [self.expr(v, f"{path}[{k}]", rule) for k, v in enumerate(value)]
+        return [self.expr(value, path, rule)] * n
 
     def _spring(self, entry, p, part):
         entry = _keys(entry, p, ("point", "to", "dofs", "stiffness"), ("damping",))
@@ -355,8 +424,8 @@ class _Builder:
         if node_j == node_i:
             raise ConfigError(f"{p}.to = {to!r}: a spring needs two different points")
         dofs = _dofs(entry["dofs"], f"{p}.dofs")
-        k = self._per_dof(entry["stiffness"], f"{p}.stiffness", len(dofs), "N/m or N m/rad")
-        c = self._per_dof(entry.get("damping", 0.0), f"{p}.damping", len(dofs), "N s/m")
+        k = self._per_dof(entry["stiffness"], f"{p}.stiffness", len(dofs), STIFFNESS)
+        c = self._per_dof(entry.get("damping", 0.0), f"{p}.damping", len(dofs), DAMPING)
         for d, kk, cc in zip(dofs, k, c, strict=True):
             self.springs.append(
                 {"node_i": node_i, "node_j": node_j, "dof": d, "stiffness": kk, "damping": cc}
@@ -436,7 +505,7 @@ class _Builder:
         if "member" in entry:
             entry = _keys(entry, p, ("member", "width", "normal"), ("covered_length",))
             chain = self._member_chain(entry["member"], f"{p}.member")["nodes"]
-            width = _real(entry["width"], f"{p}.width", lo=0.0, lo_open=True, unit="m")
+            width = _real(entry["width"], f"{p}.width", lo=0.0, lo_open=True, hi=1e3, unit="m")
             normal = self._normal(entry["normal"], f"{p}.normal")
             xyz = np.array([self.coords[n] for n in chain])
             s = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(xyz, axis=0), axis=1))])
@@ -457,12 +526,12 @@ class _Builder:
         else:
             entry = _keys(entry, p, ("point", "area", "normal"), ())
             node = self.node_of(entry["point"], f"{p}.point")
-            area = _real(entry["area"], f"{p}.area", lo=0.0, lo_open=True, unit="m²")
+            area = _real(entry["area"], f"{p}.area", lo=0.0, lo_open=True, hi=1e6, unit="m²")
             self.surface.append((node, area, self._normal(entry["normal"], f"{p}.normal")))
 
     @staticmethod
     def _normal(value, path):
-        v = _vector(value, path, unit="-")
+        v = _vector(value, path, DIRECTION)
         norm = float(np.linalg.norm(v))
         if norm == 0:
             raise ConfigError(f"{path} = {_show(value)}: expected a non-zero vector")
@@ -514,6 +583,68 @@ def _check_wheel_parts(builder: _Builder) -> None:
             )
 
 
+def _check_connected(builder: _Builder) -> None:
+    """Every node joined to one body: a part that shares no node with the rest (through members,
+    panels, rigid links and springs between points) and is not held to the ground (a fixed dof
+    or a spring to ground) would add rigid-body modes the model should not have."""
+    from scipy.sparse import coo_matrix  # lazy: only when a definition is read
+    from scipy.sparse.csgraph import connected_components
+
+    n = len(builder.coords)
+    pairs = [np.column_stack([m["nodes"][:-1], m["nodes"][1:]]) for m in builder.members]
+    pairs += [q["connectivity"][:, [k, (k + 1) % 4]] for q in builder.panels for k in range(3)]
+    pairs.append(np.array(builder.rigid_links, dtype=np.int64).reshape(-1, 2))
+    pairs.append(
+        np.array(
+            [(s["node_i"], s["node_j"]) for s in builder.springs if s["node_j"] != GROUND],
+            dtype=np.int64,
+        ).reshape(-1, 2)
+    )
+    edges = np.concatenate(pairs)
+    graph = coo_matrix((np.ones(len(edges)), (edges[:, 0], edges[:, 1])), shape=(n, n))
+    count, label = connected_components(graph, directed=False)
+    if count == 1:
+        return
+    held = np.zeros(count, dtype=bool)
+    fixed = np.asarray(builder.fixed, dtype=np.int64)
+    held[label[fixed // DOFS_PER_NODE]] = True
+    held[label[[s["node_i"] for s in builder.springs if s["node_j"] == GROUND]]] = True
+    # a point joined to nothing (a construction point) has no stiffness of its own: held only
+    # with its six dofs fixed
+    loose = np.ones(n, dtype=bool)
+    loose[edges.ravel()] = False
+    n_fixed = np.bincount(np.unique(fixed) // DOFS_PER_NODE, minlength=n)
+    held[label[loose & (n_fixed < DOFS_PER_NODE)]] = False
+    size = np.bincount(label, minlength=count)
+    main = int(np.argmax(size))
+    for comp in np.flatnonzero(~held):
+        if comp == main:
+            continue
+        inside = [e for e in (*builder.members, *builder.panels) if label[_first_node(e)] == comp]
+        names = [e["name"] for e in inside]
+        if inside:
+            what = f"{inside[0]['path']} ({names[0]!r}"
+            what += f" and {', '.join(map(repr, names[1:4]))}" if len(names) > 1 else ""
+            what += f" and {len(names) - 4} more)" if len(names) > 4 else ")"
+        else:
+            node = int(np.flatnonzero(label == comp)[0])
+            point = next(k for k, v in builder.points.items() if v == node)
+            raise ConfigError(
+                f"{builder.point_paths[point]}: point {point!r} is joined to nothing (no member, "
+                "panel, rigid link or spring) and its 6 dofs are not all fixed, so it would add "
+                "rigid-body modes; join it or remove it"
+            )
+        raise ConfigError(
+            f"{what}: shares no node with the rest of the model ({int(size[main])} nodes) "
+            "and is not held (no fixed dof or spring to ground), so it would add rigid-body "
+            "modes; join it by a shared point, a rigid link or a spring, or remove it"
+        )
+
+
+def _first_node(entry: dict) -> int:
+    return int(entry["nodes"][0] if "nodes" in entry else entry["connectivity"][0, 0])
+
+
 def _model_table(path: Path, data: dict, builder: _Builder) -> dict:
     p = f"{path.name}: model"
     if "model" not in data:
@@ -540,14 +671,15 @@ def _model_table(path: Path, data: dict, builder: _Builder) -> dict:
     out["part"] = _text(spec.get("part", out["name"]), f"{p}.part")
     out["target_mass"] = None
     if "target_mass" in spec:
-        out["target_mass"] = _real(spec["target_mass"], f"{p}.target_mass", lo=0.0, lo_open=True)
+        out["target_mass"] = TARGET_MASS.check(spec["target_mass"], f"{p}.target_mass")
     freq = spec.get("target_frequency_hz", [])
     if not isinstance(freq, list):
-        raise _err(f"{p}.target_frequency_hz", freq, "an array of increasing numbers > 0 [Hz]")
-    freq = [
-        _real(v, f"{p}.target_frequency_hz[{k}]", lo=0.0, lo_open=True, unit="Hz")
-        for k, v in enumerate(freq)
-    ]
+        raise _err(
+            f"{p}.target_frequency_hz",
+            freq,
+            f"an array of increasing numbers, each {TARGET_FREQUENCY.describe()}",
+        )
+    freq = [TARGET_FREQUENCY.check(v, f"{p}.target_frequency_hz[{k}]") for k, v in enumerate(freq)]
     if any(b <= a for a, b in itertools.pairwise(freq)):
         raise ConfigError(f"{p}.target_frequency_hz = {freq}: expected increasing numbers")
     out["target_frequency_hz"] = tuple(freq)
@@ -583,8 +715,11 @@ def read_definition(path) -> ModelDefinition:
                 f"{layer_path.name}: model.part = {model['part']!r} is used by a base file"
             )
         builder.read(layer_path, data, model["part"])
+    if not builder.coords:
+        raise ConfigError(f"{path.name}: the model has no points")
     _check_rail_levels(builder)
     _check_wheel_parts(builder)
+    _check_connected(builder)
     restraint = []
     spec = model["restraint_spec"]
     if spec is not None:
@@ -592,8 +727,6 @@ def read_definition(path) -> ModelDefinition:
         spec = _keys(spec, p, ("point", "dofs"), ())
         node = builder.node_of(spec["point"], f"{p}.point")
         restraint = [DOFS_PER_NODE * node + d for d in _dofs(spec["dofs"], f"{p}.dofs")]
-    if not builder.coords:
-        raise ConfigError(f"{path.name}: the model has no points")
     return ModelDefinition(
         name=model["name"],
         description=model["description"],
@@ -620,4 +753,5 @@ def read_definition(path) -> ModelDefinition:
         target_frequency_hz=model["target_frequency_hz"],
         damping_ratio=model["damping_ratio"],
         parts=tuple(builder.parts),
+        expressions=tuple(builder.expressions),
     )
