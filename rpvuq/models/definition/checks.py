@@ -59,10 +59,12 @@ MIN_ELEMENT_LENGTH = 1e-6
 # size caps (checked before the arrays of a model are allocated)
 
 #: Most nodes a model may expand to (points, series, member and panel nodes). 6 dofs each:
-#: 60,000 dofs, ten times the bundled shell RPV+shuttle (1,055 nodes, 6,330 dofs). Sparse
-#: K and M then hold ~1e7 entries (~0.2 GB with their indices) and one shift-invert factor
-#: of K - σM takes seconds; the dense solver (n² doubles per matrix: 29 GB at 60,000 dofs) is
-#: only used up to 6,000 free dofs (rpvuq.fe.modal).
+#: 60,000 dofs, ten times the bundled shell RPV+shuttle (1,055 nodes, 6,330 dofs). Measured on
+#: a square shell plate (one BLAS thread, 20 modes, shared 2-core machine): 6,336 dofs 2.0 s and
+#: 105 MB peak, 30,246 dofs 10 s and 244 MB, 59,994 dofs 23 s and 391 MB (time ~ dofs^1.1):
+#: the sparse shift-invert solution stays under half a minute and half a gigabyte. The dense
+#: solver (8 n² bytes per matrix: 29 GB at 60,000 dofs) is only used up to 6,000 free dofs
+#: (rpvuq.fe.modal), so the cap bounds the sparse path.
 MAX_NODES = 10_000
 #: Most frame plus shell elements a model may hold (a shell mesh has about one element per
 #: node; a frame chain one per node).
