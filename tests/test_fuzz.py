@@ -133,6 +133,7 @@ MODEL_TEXT = data_path("models", "free_rpv.toml").read_text()
 MODEL = tomllib.loads(MODEL_TEXT)
 
 
+@pytest.mark.filterwarnings("error::RuntimeWarning")
 @settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(
     mutation=st.sampled_from(["replace", "delete", "add"]),
@@ -141,7 +142,9 @@ MODEL = tomllib.loads(MODEL_TEXT)
 )
 def test_mutated_model_files_load_or_are_refused(tmp_path_factory, mutation, choice, value):
     """A model definition with one mutated entry gives finite modes or an RpvuqError through
-    the public study (``model_modes``: what ``rpvuq modes MODEL`` runs)."""
+    the public study (``model_modes``: what ``rpvuq modes MODEL`` runs), without a
+    RuntimeWarning on the way (an overflow in the build is a range the entry checks missed: the
+    warning is an error here, so hypothesis reports the mutation)."""
     data = _mutate(MODEL, mutation, choice, value)
     path = tmp_path_factory.mktemp("model") / "model.toml"
     path.write_text(_toml(data))
@@ -150,6 +153,43 @@ def test_mutated_model_files_load_or_are_refused(tmp_path_factory, mutation, cho
     except RpvuqError:
         return
     assert np.all(np.isfinite(ds["frequency_hz"].values))
+
+
+def _kinds_of_leaves(data):
+    """One numeric leaf path per kind of entry (top table and the last key name, indices and
+    the names of points, materials and sections folded)."""
+    out = {}
+    for path, value in _leaves(data):
+        if isinstance(value, bool) or not isinstance(value, int | float):
+            continue
+        keys = [k for k in path[1:] if isinstance(k, str)]
+        kind = (path[0], keys[-1] if path[0] not in ("points", "parameters") and keys else "")
+        out.setdefault(kind, path)
+    return sorted(out.values(), key=str)
+
+
+@pytest.mark.filterwarnings("error::RuntimeWarning")
+@pytest.mark.parametrize("value", [1e308, -1e308, 5e-324, 1e-300])
+def test_extreme_numbers_in_each_kind_of_model_entry_raise_no_warning(tmp_path, value):
+    """Deterministic companion of the fuzz test: an extreme number in one entry of each kind
+    (a coordinate, a modulus, a density, a mass, a stiffness, a parameter, ...) is refused or
+    gives finite modes, and the build never overflows on the way (the entry checks hold every
+    value in a physical range)."""
+    paths = _kinds_of_leaves(MODEL)
+    assert len(paths) > 15
+    for path in paths:
+        data = copy.deepcopy(MODEL)
+        parent = data
+        for key in path[:-1]:
+            parent = parent[key]
+        parent[path[-1]] = value
+        file = tmp_path / "model.toml"
+        file.write_text(_toml(data))
+        try:
+            ds = model_modes(str(file), 3)
+        except RpvuqError:
+            continue
+        assert np.all(np.isfinite(ds["frequency_hz"].values)), path
 
 
 def _toml(data, prefix=""):

@@ -118,8 +118,9 @@ def _text(value: Any, path: str, pattern=_NAME, what="a name (letters, digits, _
     return Text(pattern, what).check(value, path)
 
 
-def _vector(value: Any, path: str, rule: Real = COORDINATE) -> np.ndarray:
+def _vector(value: Any, path: str, rule: Real | None = None) -> np.ndarray:
     """Three numbers, each checked by ``rule`` (a coordinate [m] unless said)."""
+    rule = COORDINATE if rule is None else rule
     if not isinstance(value, list) or len(value) != 3:
         raise _err(path, value, f"an array of 3 numbers ({rule.describe()})")
     return np.array([rule.check(v, f"{path}[{k}]") for k, v in enumerate(value)])
