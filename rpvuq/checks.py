@@ -33,6 +33,7 @@ __all__ = [
     "bad_type",
     "not_accepted",
     "out_of_range",
+    "real",
 ]
 
 
@@ -86,7 +87,10 @@ class Real:
         return f"{text} [{self.unit}]" if self.unit else text
 
     def check(self, value: Any, name: str) -> float:
-        """``float(value)``, or a ConfigError naming ``name``."""
+        """``float(value)``, or a ConfigError naming ``name`` (a 0-d numpy array counts as its
+        scalar)."""
+        if getattr(value, "shape", None) == () and hasattr(value, "item"):
+            value = value.item()
         if _is_bool(value) or not isinstance(value, numbers.Real):
             raise bad_type(name, value, self.describe())
         try:
@@ -102,6 +106,27 @@ class Real:
         if too_low or too_high:
             raise out_of_range(name, value, self.describe())
         return number
+
+
+def real(
+    name: str,
+    value: Any,
+    *,
+    lo: float | None = None,
+    hi: float | None = None,
+    lo_open: bool = False,
+    hi_open: bool = False,
+    unit: str = "",
+) -> float:
+    """A kernel's check of one scalar argument: ``Real(lo, hi, ...).check(value, name)``, the
+    argument's own name first as the kernel's signature reads.
+
+    >>> real("damping", -1.0, lo=0.0, unit="N s/m")
+    Traceback (most recent call last):
+    ...
+    rpvuq.errors.ConfigError: damping = -1.0 is out of range: expected a number >= 0 [N s/m]
+    """
+    return Real(lo, hi, lo_open=lo_open, hi_open=hi_open, unit=unit).check(value, name)
 
 
 @dataclass(frozen=True)

@@ -86,6 +86,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from rpvuq.checks import real
 from rpvuq.errors import ConfigError
 from rpvuq.fe.dofs import DOFS_PER_NODE, UX, UZ
 from rpvuq.models.body import SENSORS
@@ -115,18 +116,6 @@ P_REF = 20e-6
 CORRELATION_MODELS = ("diffuse", "exponential", "independent", "full", "propagating")
 
 
-def _positive(name, value, *, allow_zero=False):
-    try:
-        v = float(value)
-    except (TypeError, ValueError):
-        bound = ">= 0" if allow_zero else "> 0"
-        raise ConfigError(f"{name} = {value!r}: accepted a finite number {bound}") from None
-    if not np.isfinite(v) or v < 0 or (v == 0 and not allow_zero):
-        bound = ">= 0" if allow_zero else "> 0"
-        raise ConfigError(f"{name} = {value!r}: accepted finite and {bound}")
-    return v
-
-
 def acoustic_power(thrust, exhaust_velocity, efficiency=0.006):
     """Acoustic power of a rocket jet ``W = η ½ F Vₑ`` [W].
 
@@ -139,9 +128,9 @@ def acoustic_power(thrust, exhaust_velocity, efficiency=0.006):
     efficiency : float
         ``η`` [-] in [0, 1] (0.006 nominal).
     """
-    f = _positive("thrust", thrust, allow_zero=True)
-    v = _positive("exhaust_velocity", exhaust_velocity)
-    eta = _positive("efficiency", efficiency, allow_zero=True)
+    f = real("thrust", thrust, lo=0.0)
+    v = real("exhaust_velocity", exhaust_velocity, lo=0.0, lo_open=True)
+    eta = real("efficiency", efficiency, lo=0.0)
     if eta > 1:
         raise ConfigError(f"efficiency = {efficiency!r}: accepted [0, 1]")
     return eta * 0.5 * f * v
@@ -199,7 +188,7 @@ class RocketExhaust:
             raise ConfigError(f"band_hz = {self.band_hz!r}: need 0 <= low < high [Hz]")
         object.__setattr__(self, "band_hz", (lo, hi))
         for name in ("directivity", "min_distance", "air_density", "speed_of_sound"):
-            _positive(name, getattr(self, name))
+            real(name, getattr(self, name), lo=0.0, lo_open=True)
         if self.source_position is not None:
             pos = np.asarray(self.source_position, dtype=float)
             if pos.shape != (3,) or not np.all(np.isfinite(pos)):
@@ -287,7 +276,7 @@ def pressure_coherence(
     f = np.atleast_1d(np.asarray(frequency_hz, dtype=float))
     d = np.linalg.norm(x[:, None, :] - x[None, :, :], axis=-1)
     p = len(x)
-    c = _positive("speed_of_sound", speed_of_sound)
+    c = real("speed_of_sound", speed_of_sound, lo=0.0, lo_open=True)
     k = 2.0 * np.pi * f / c
     if correlation == "diffuse":
         return np.sinc(k[None, None, :] * d[:, :, None] / np.pi)
@@ -302,7 +291,7 @@ def pressure_coherence(
     if correlation == "exponential":
         if length is None:
             raise ConfigError("correlation = 'exponential' needs correlation_length [m] > 0")
-        rho = np.exp(-d / _positive("correlation_length", length))
+        rho = np.exp(-d / real("correlation_length", length, lo=0.0, lo_open=True))
     elif correlation == "independent":
         rho = np.eye(p)
     elif correlation == "full":

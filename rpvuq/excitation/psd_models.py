@@ -66,6 +66,7 @@ from dataclasses import dataclass, field, fields, replace
 
 import numpy as np
 
+from rpvuq.checks import out_of_range, real
 from rpvuq.errors import ConfigError
 
 __all__ = [
@@ -106,22 +107,11 @@ ISO8608_CLASSES = {c: 16e-6 * 4.0**i for i, c in enumerate("ABCDEFGH")}
 """ISO 8608 geometric-mean G_d(n₀) [m³ = m²/(cycles/m)] of classes A–H (w = 2)."""
 
 
-def _positive(name, value, allow_zero=False):
-    value = float(value)
-    ok = np.isfinite(value) and (value >= 0.0 if allow_zero else value > 0.0)
-    if not ok:
-        rng = ">= 0" if allow_zero else "> 0"
-        raise ConfigError(f"{name} = {value!r} is not accepted; accepted: a finite number {rng}")
-    return value
-
-
 def _band(omega_min, omega_max):
-    lo = _positive("omega_min", omega_min, allow_zero=True)
+    lo = real("omega_min", omega_min, lo=0.0)
     hi = float(omega_max)
     if not (np.isfinite(hi) or hi == np.inf) or hi <= lo:
-        raise ConfigError(
-            f"omega_max = {omega_max!r} is not accepted; accepted: > omega_min = {lo} rad/m"
-        )
+        raise out_of_range("omega_max", omega_max, f"a number > omega_min = {lo:g} [rad/m]")
     return lo, hi
 
 
@@ -216,7 +206,7 @@ class PSDModel:
 
     def scaled(self, factor):
         """A copy with the PSD multiplied by ``factor`` (the profile by √factor)."""
-        return replace(self, scale=self.scale * _positive("factor", factor))
+        return replace(self, scale=self.scale * real("factor", factor, lo=0.0, lo_open=True))
 
 
 @dataclass(frozen=True)
@@ -242,7 +232,7 @@ class FRAPSD(PSDModel):
 
     def __post_init__(self):
         for name in ("A_v", "omega_c", "k", "scale"):
-            object.__setattr__(self, name, _positive(name, getattr(self, name)))
+            object.__setattr__(self, name, real(name, getattr(self, name), lo=0.0, lo_open=True))
 
     def _shape(self, omega):
         wc2 = self.omega_c**2
@@ -277,7 +267,7 @@ class GermanPSD(PSDModel):
 
     def __post_init__(self):
         for name in ("A_v", "omega_c", "omega_r", "scale"):
-            object.__setattr__(self, name, _positive(name, getattr(self, name)))
+            object.__setattr__(self, name, real(name, getattr(self, name), lo=0.0, lo_open=True))
         if self.omega_r >= self.omega_c:
             raise ConfigError(
                 f"omega_r = {self.omega_r} is not accepted; accepted: < omega_c = {self.omega_c}"
@@ -316,7 +306,7 @@ class PowerLawPSD(PSDModel):
 
     def __post_init__(self):
         for name in ("phi0", "omega0", "scale"):
-            object.__setattr__(self, name, _positive(name, getattr(self, name)))
+            object.__setattr__(self, name, real(name, getattr(self, name), lo=0.0, lo_open=True))
         w = float(self.w)
         if not np.isfinite(w):
             raise ConfigError(f"w = {self.w!r} is not accepted; accepted: a finite number")
@@ -366,7 +356,7 @@ class TablePSD(PSDModel):
         ps.setflags(write=False)
         object.__setattr__(self, "omega", om)
         object.__setattr__(self, "psd", ps)
-        object.__setattr__(self, "scale", _positive("scale", self.scale))
+        object.__setattr__(self, "scale", real("scale", self.scale, lo=0.0, lo_open=True))
 
     def _shape(self, omega):
         lo, hi = self.omega[0], self.omega[-1]

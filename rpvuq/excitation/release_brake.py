@@ -28,23 +28,10 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import brentq
 
+from rpvuq.checks import real
 from rpvuq.errors import ConfigError
 
 __all__ = ["BrakeHistory", "KelvinVoigtBrake", "brake_after_release", "brake_response"]
-
-
-def _number(name, value, *, minimum=None, strict=False):
-    try:
-        value = float(value)
-    except (TypeError, ValueError):
-        raise ConfigError(f"{name} = {value!r}: accepted a finite number") from None
-    bad = not np.isfinite(value)
-    if minimum is not None:
-        bad |= value <= minimum if strict else value < minimum
-    if bad:
-        rng = "finite" if minimum is None else f"{'>' if strict else '>='} {minimum:g}"
-        raise ConfigError(f"{name} = {value!r}: accepted {rng}")
-    return value
 
 
 @dataclass(frozen=True)
@@ -63,10 +50,8 @@ class KelvinVoigtBrake:
     damping: float = 4.0e3
 
     def __post_init__(self):
-        object.__setattr__(
-            self, "stiffness", _number("stiffness", self.stiffness, minimum=0, strict=True)
-        )
-        object.__setattr__(self, "damping", _number("damping", self.damping, minimum=0))
+        object.__setattr__(self, "stiffness", real("stiffness", self.stiffness, lo=0, lo_open=True))
+        object.__setattr__(self, "damping", real("damping", self.damping, lo=0))
 
 
 @dataclass(frozen=True, eq=False)
@@ -147,15 +132,15 @@ def brake_response(brake: KelvinVoigtBrake, mass, velocity, time, *, force=0.0, 
     """
     if not isinstance(brake, KelvinVoigtBrake):
         raise ConfigError(f"brake must be a KelvinVoigtBrake, got {type(brake).__name__}")
-    m = _number("mass", mass, minimum=0, strict=True)
-    v0 = _number("velocity", velocity, minimum=0)
-    x0 = _number("stroke", stroke, minimum=0)
+    m = real("mass", mass, lo=0, lo_open=True)
+    v0 = real("velocity", velocity, lo=0)
+    x0 = real("stroke", stroke, lo=0)
     t = np.asarray(time, dtype=float).ravel()
     if t.size == 0 or not np.all(np.isfinite(t)) or t[0] < 0 or np.any(np.diff(t) < 0):
         raise ConfigError("time must be finite, >= 0 and increasing [s]")
     if callable(force):
         return _brake_numeric(brake, m, v0, x0, t, force)
-    f = _number("force", force)
+    f = real("force", force)
     k, c = brake.stiffness, brake.damping
     y, yd, ydd = _kv_free(m, k, c, x0 - f / k, v0, t)
     x, v, a = y + f / k, yd, ydd

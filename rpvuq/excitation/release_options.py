@@ -18,8 +18,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from rpvuq.checks import real
 from rpvuq.errors import ConfigError
-from rpvuq.excitation.release_brake import _force_of, _number
+from rpvuq.excitation.release_brake import _force_of
 from rpvuq.excitation.transient import (
     DEFAULT_BAND_HZ,
     FORMULATIONS,
@@ -136,18 +137,16 @@ class BrakeContact:
         set_(
             self,
             "contact_velocity",
-            _number("contact_velocity", self.contact_velocity, minimum=0, strict=True),
+            real("contact_velocity", self.contact_velocity, lo=0, lo_open=True),
         )
-        set_(
-            self, "contact_acceleration", _number("contact_acceleration", self.contact_acceleration)
-        )
-        set_(self, "t_contact", _number("t_contact", self.t_contact))
+        set_(self, "contact_acceleration", real("contact_acceleration", self.contact_acceleration))
+        set_(self, "t_contact", real("t_contact", self.t_contact))
         if callable(self.thrust):
             _force_of(self.thrust_of)(0.0)
         else:
-            set_(self, "thrust", _number("thrust", self.thrust))
+            set_(self, "thrust", real("thrust", self.thrust))
         if self.mass is not None:
-            set_(self, "mass", _number("mass", self.mass, minimum=0, strict=True))
+            set_(self, "mass", real("mass", self.mass, lo=0, lo_open=True))
         if self.initial_state is not None and len(self.initial_state) != 2:
             raise ConfigError("initial_state: accepted a pair (q, qd) of modal state vectors")
 
@@ -234,13 +233,13 @@ class ReleaseOptions:
         if self.formulation not in FORMULATIONS:
             raise ConfigError(f"formulation = {self.formulation!r}: accepted 'free' or 'held'")
         if self.t_star is not None:
-            set_(self, "t_star", _number("t_star", self.t_star, minimum=0))
+            set_(self, "t_star", real("t_star", self.t_star, lo=0))
         set_(
             self,
             "release_duration",
-            _number("release_duration", self.release_duration, minimum=0),
+            real("release_duration", self.release_duration, lo=0),
         )
-        lift = _number("lift_fraction", self.lift_fraction)
+        lift = real("lift_fraction", self.lift_fraction)
         if not 0.0 <= lift <= 1.0:
             raise ConfigError(f"lift_fraction = {lift!r}: accepted 0 .. 1")
         set_(self, "lift_fraction", lift)
@@ -285,8 +284,8 @@ class ReleaseRecord:
         set_ = object.__setattr__
         set_(self, "dt", _check_dt(self.dt))
         set_(self, "band_hz", _check_band(self.band_hz, self.dt))
-        set_(self, "duration", _number("duration", self.duration, minimum=0, strict=True))
+        set_(self, "duration", real("duration", self.duration, lo=0, lo_open=True))
         if self.time_origin is not None:
-            set_(self, "time_origin", _number("time_origin", self.time_origin))
+            set_(self, "time_origin", real("time_origin", self.time_origin))
         if self.output_points is not None:
             set_(self, "output_points", tuple(self.output_points))

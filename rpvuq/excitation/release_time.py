@@ -10,8 +10,8 @@ time t*").
 import numpy as np
 from scipy.optimize import brentq
 
+from rpvuq.checks import real
 from rpvuq.errors import ConfigError
-from rpvuq.excitation.release_brake import _number
 
 __all__ = ["contact_grid", "release_time"]
 
@@ -38,7 +38,7 @@ def release_time(n_arm, t_star, grid, duration, n_at) -> float:
         t* [s after contact].
     """
     if t_star is not None:
-        ts = _number("t_star", t_star, minimum=0)
+        ts = real("t_star", t_star, lo=0)
         if ts > grid[-1]:
             raise ConfigError(f"t_star = {ts:g} s: accepted 0 .. duration = {duration:g} s")
         return ts

@@ -15,6 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
+from rpvuq.checks import real
 from rpvuq.constants import GRAVITY
 from rpvuq.errors import ConfigError
 from rpvuq.paths import data_path
@@ -27,21 +28,9 @@ THRUST_CSV = data_path("thrust", "thrust.csv")
 
 
 def _number(name, value, *, minimum=None, strict=False, maximum=None):
-    try:
-        value = float(value)
-    except (TypeError, ValueError):
-        raise ConfigError(f"{name} = {value!r} is not accepted: it must be a number") from None
-    bad = not math.isfinite(value)
-    if minimum is not None:
-        bad |= value <= minimum if strict else value < minimum
-    if maximum is not None:
-        bad |= value > maximum
-    if bad:
-        lo = "" if minimum is None else f"{'>' if strict else '>='} {minimum:g}"
-        hi = "" if maximum is None else f"<= {maximum:g}"
-        rng = " and ".join(s for s in (lo, hi) if s) or "finite"
-        raise ConfigError(f"{name} = {value!r} is not accepted: accepted {rng}")
-    return value
+    """:func:`rpvuq.checks.real` under the keywords :mod:`rpvuq.excitation.shear_pin` calls it
+    with (one message style for every kernel argument)."""
+    return real(name, value, lo=minimum, hi=maximum, lo_open=strict)
 
 
 @dataclass(frozen=True, eq=False)
@@ -119,7 +108,7 @@ class ThrustCurve:
 
     def scaled(self, factor) -> "ThrustCurve":
         """The curve with the thrust multiplied by ``factor`` (> 0)."""
-        factor = _number("factor", factor, minimum=0.0, strict=True)
+        factor = real("factor", factor, lo=0.0, lo_open=True)
         return ThrustCurve(self.time, self.thrust * factor)
 
     def crossing_time(self, level) -> float:
@@ -128,7 +117,7 @@ class ThrustCurve:
         Returns ``inf`` if it never does. A curve already above ``level`` at its first sample
         crosses at ``time[0]``.
         """
-        level = _number("level", level, minimum=0.0)
+        level = real("level", level, lo=0.0)
         above = self.thrust > level
         if not np.any(above):
             return math.inf

@@ -19,9 +19,10 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from rpvuq.checks import real
 from rpvuq.errors import ConfigError
 from rpvuq.excitation.shear_pin import DEFAULT_MASS, DEFAULT_PIN_STRENGTH, ShearPin
-from rpvuq.excitation.thrust_curve import G, ThrustCurve, _number, load_thrust_curve
+from rpvuq.excitation.thrust_curve import G, ThrustCurve, load_thrust_curve
 from rpvuq.excitation.thrust_scale import thrust_scale_for_exit
 
 __all__ = ["DEFAULT_DRAG_AREA", "DEFAULT_RUN_LENGTH", "ThrustProfile"]
@@ -108,23 +109,21 @@ class ThrustProfile:
         if not isinstance(self.thrust, ThrustCurve):
             raise ConfigError(f"thrust must be a ThrustCurve, got {type(self.thrust).__name__}")
         set_ = object.__setattr__
-        set_(self, "mass", _number("mass", self.mass, minimum=0.0, strict=True))
+        set_(self, "mass", real("mass", self.mass, lo=0.0, lo_open=True))
         for name in ("pin_strength", "static_friction", "rolling_friction", "drag_area"):
-            set_(self, name, _number(name, getattr(self, name), minimum=0.0))
-        set_(self, "air_density", _number("air_density", self.air_density, minimum=0.0))
-        set_(self, "x0", _number("x0", self.x0))
+            set_(self, name, real(name, getattr(self, name), lo=0.0))
+        set_(self, "air_density", real("air_density", self.air_density, lo=0.0))
+        set_(self, "x0", real("x0", self.x0))
         set_(
             self,
             "thrust_scale",
-            _number("thrust_scale", self.thrust_scale, minimum=0.0, strict=True),
+            real("thrust_scale", self.thrust_scale, lo=0.0, lo_open=True),
         )
-        set_(self, "max_step", _number("max_step", self.max_step, minimum=0.0, strict=True))
+        set_(self, "max_step", real("max_step", self.max_step, lo=0.0, lo_open=True))
         t_end = self.thrust.end_time + 1.0 if self.t_end is None else self.t_end
-        set_(self, "t_end", _number("t_end", t_end, minimum=0.0, strict=True))
+        set_(self, "t_end", real("t_end", t_end, lo=0.0, lo_open=True))
         if self.run_length is not None:
-            set_(
-                self, "run_length", _number("run_length", self.run_length, minimum=0.0, strict=True)
-            )
+            set_(self, "run_length", real("run_length", self.run_length, lo=0.0, lo_open=True))
         t_b = self.pin.break_time(self.thrust, self.mass, self.thrust_scale)
         if not t_b < self.t_end:
             raise ConfigError(

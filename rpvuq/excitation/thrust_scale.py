@@ -11,8 +11,8 @@ from dataclasses import replace
 import numpy as np
 from scipy.optimize import brentq
 
+from rpvuq.checks import real
 from rpvuq.errors import ConfigError
-from rpvuq.excitation.thrust_curve import _number
 
 __all__ = ["thrust_scale_for_exit"]
 
@@ -54,8 +54,8 @@ def thrust_scale_for_exit(
     ConfigError
         If no scale in the bracket reaches the exit velocity.
     """
-    exit_velocity = _number("exit_velocity", exit_velocity, minimum=0.0, strict=True)
-    run_length = _number("run_length", run_length, minimum=0.0, strict=True)
+    exit_velocity = real("exit_velocity", exit_velocity, lo=0.0, lo_open=True)
+    run_length = real("run_length", run_length, lo=0.0, lo_open=True)
     for name in ("thrust_scale", "run_length"):
         if name in parameters:
             raise ConfigError(f"{name} is set by thrust_scale_for_exit; do not pass it")

@@ -66,7 +66,7 @@ def toy():
     ],
 )
 def test_groups_check_their_fields_at_construction(kind, field, bad, accepted):
-    with pytest.raises(ConfigError, match=f"{field}.*accepted.*{accepted}"):
+    with pytest.raises(ConfigError, match=f"^{field}.*(expected|accepted).*{accepted}"):
         kind(**{field: bad})
 
 
