@@ -17,6 +17,18 @@ the commands that write results (``run``, ``modes``), and in ``rpvuq.config`` ta
 constants it needs from the kernels from a light module (or importing the kernels inside the
 validators that use them), would leave numpy, scipy's core and the config modules — the changes
 that would meet the target, in files this suite does not own.
+
+The models package (issue 16/17): ``rpvuq.models`` now loads its names on first use (PEP 562),
+and scipy.spatial (panels) and scipy.sparse.csgraph (the connectivity check) are imported where
+a definition is read, so ``import rpvuq.models.beams`` (what a beam case's ``check`` needs from
+the models) costs rpvuq.fe and its scipy.sparse/scipy.linalg only: CPU time 0.48 -> 0.34 s,
+``import rpvuq.models`` 0.54 -> 0.04 s (median of 5, one BLAS thread, the shared 2-core machine
+under load). ``rpvuq check`` of the beam case stays at 1.7-1.8 s CPU: after the models it
+imports ``rpvuq.study``, whose ``__init__`` imports both studies (``rpvuq.study.launch``:
+scipy.signal, scipy.stats, xarray/pandas) to register them, about 1 s of it; ``rpvuq.fe``'s
+``__init__`` imports every fe module (scipy.sparse, scipy.linalg) for one constant. Registering
+the studies by kind name (imported when a case of that kind is checked or run) and a lazy
+``rpvuq.fe`` would leave the beam case's check about numpy, the config modules and rpvuq.fe.
 """
 
 import os
@@ -31,6 +43,7 @@ from common import Row
 
 ROOT = Path(__file__).resolve().parents[2]
 CASE = ROOT / "experiments" / "launch" / "reference.toml"
+BEAM_CASE = ROOT / "experiments" / "beam" / "simply_supported_moving_force.toml"
 
 
 def _env():
@@ -99,6 +112,8 @@ def run(quick: bool) -> list:
         ("start-up: import rpvuq", [py, "-c", "import rpvuq"]),
         ("start-up: import rpvuq.cli", [py, "-c", "import rpvuq.cli"]),
         ("start-up: rpvuq check (reference launch)", [py, "-m", "rpvuq", "check", str(CASE)]),
+        ("start-up: rpvuq check (beam case)", [py, "-m", "rpvuq", "check", str(BEAM_CASE)]),
+        ("start-up: import rpvuq.models.beams", [py, "-c", "import rpvuq.models.beams"]),
     ):
         if quick and args[-1] == "import rpvuq.cli":
             t = bare + total  # quick: the importtime run's figure, not a separate one
