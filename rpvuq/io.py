@@ -10,6 +10,7 @@ modes Dataset with dimensions ``mode`` (mode number, from 1), ``dof`` (labels ``
 node 12, dof uz) and ``direction`` (``ux .. rz``).
 """
 
+import errno
 import os
 from collections.abc import Mapping
 from pathlib import Path
@@ -45,10 +46,12 @@ def _missing_attrs(ds: xr.Dataset) -> list[str]:
 def write_dataset(ds: xr.Dataset, path: str | Path, *, overwrite: bool = False) -> Path:
     """Write ``ds`` to NetCDF-4 (engine h5netcdf) at ``path``, atomically.
 
-    The Dataset is first written to a hidden temporary file in the same directory, flushed to
-    disk and then moved over ``path`` with ``os.replace``. If anything fails or the process is
-    interrupted (an exception, KeyboardInterrupt, or a signal the caller turns into one), the
-    temporary file is removed and an existing file at ``path`` is left untouched.
+    The Dataset is encoded in memory, written to a hidden temporary file in the same directory
+    (after a check of the free space), flushed to disk and then moved over ``path`` with
+    ``os.replace``; a result therefore needs its file's size in memory once more. If anything
+    fails or the process is interrupted (an exception, KeyboardInterrupt, or a signal the caller
+    turns into one), the temporary file is removed and an existing file at ``path`` is left
+    untouched.
 
     Parameters
     ----------
@@ -81,11 +84,30 @@ def write_dataset(ds: xr.Dataset, path: str | Path, *, overwrite: bool = False) 
         )
 
     def write(temporary: Path) -> None:
-        ds.to_netcdf(temporary, engine=ENGINE)
-        with temporary.open("rb+") as stream:
+        # Encoded in memory first: HDF5 never writes to the disk itself, so a full disk meets
+        # the plain write below (an OSError, hence one ConfigError) instead of failing inside
+        # HDF5, whose half-closed objects then crash the interpreter (a segmentation fault).
+        data = ds.to_netcdf(engine=ENGINE)
+        _check_free_space(temporary, len(data))
+        with temporary.open("xb") as stream:
+            stream.write(data)
+            stream.flush()
             os.fsync(stream.fileno())
 
     return write_atomically(path, write, overwrite=overwrite)
+
+
+def _check_free_space(path: Path, size: int) -> None:
+    """Refuse a write of ``size`` bytes into ``path``'s folder when the file system has less
+    room for it (what an unprivileged process may use)."""
+    try:
+        info = os.statvfs(path.parent)
+    except OSError:  # no statvfs there: the write itself will tell
+        return
+    free = info.f_bavail * info.f_frsize
+    if size > free:
+        raise OSError(errno.ENOSPC, f"No space left on device (the result needs {size:,} "
+                      f"bytes, {free:,} are free)")  # fmt: skip
 
 
 def read_dataset(path: str | Path) -> xr.Dataset:

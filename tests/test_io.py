@@ -144,6 +144,46 @@ def test_failure_after_the_data_is_written_leaves_the_existing_file_untouched(
     assert leftovers(tmp_path) == []
 
 
+def test_a_result_larger_than_the_free_space_is_refused_before_a_byte_is_written(
+    tmp_path, monkeypatch
+):
+    """The encoded size against ``statvfs``: one ConfigError naming both figures, the earlier
+    result intact, no temporary file (HDF5 never writes to the disk itself)."""
+    path = write_dataset(sample_dataset(), tmp_path / "out.nc")
+    before = path.read_bytes()
+    size = len(sample_dataset().assign_attrs(case_name="other").to_netcdf(engine=rpvuq.io.ENGINE))
+    full = SimpleNamespace(f_bavail=1, f_frsize=4096)
+    monkeypatch.setattr(rpvuq.io.os, "statvfs", lambda directory: full)
+    with pytest.raises(ConfigError) as info:
+        write_dataset(sample_dataset().assign_attrs(case_name="other"), path, overwrite=True)
+    assert str(info.value) == (
+        f"path = '{path}': cannot write: No space left on device (the result needs {size:,} "
+        "bytes, 4,096 are free)"
+    )
+    assert path.read_bytes() == before and leftovers(tmp_path) == []
+
+
+@pytest.mark.skipif(not os.path.exists("/dev/full"), reason="needs /dev/full (Linux)")
+def test_a_disk_that_fills_during_the_write_is_one_error(tmp_path, monkeypatch):
+    """The temporary file's bytes go to /dev/full (every write: ENOSPC), as on a disk that
+    fills after the free-space check: a ConfigError, the temporary file removed, the earlier
+    result intact (the interpreter goes on: no crash in HDF5's clean-up)."""
+    path = write_dataset(sample_dataset(), tmp_path / "out.nc")
+    before = path.read_bytes()
+    real_open = rpvuq.io.Path.open
+
+    def open_full(self, mode="r", *args, **kwargs):
+        if mode == "xb":
+            real_open(self, mode).close()  # the temporary file exists, as on a real disk
+            return open("/dev/full", "wb")
+        return real_open(self, mode, *args, **kwargs)
+
+    monkeypatch.setattr(rpvuq.io.Path, "open", open_full)
+    with pytest.raises(ConfigError, match=r"cannot write: No space left on device$"):
+        write_dataset(sample_dataset().assign_attrs(case_name="other"), path, overwrite=True)
+    assert path.read_bytes() == before and leftovers(tmp_path) == []
+
+
 def test_failed_first_write_leaves_nothing(tmp_path):
     bad = sample_dataset().assign_attrs(flag={"not": "encodable"})
     with pytest.raises(TypeError):
