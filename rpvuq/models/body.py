@@ -56,6 +56,10 @@ __all__ = [
 ]
 
 
+#: Most rigid-body modes a body can have (three translations, three rotations).
+MAX_RIGID_MODES = 6
+
+
 def rail_of_wheel(wheel: str) -> str:
     """The rail a wheel runs on: ``"port_top_front"`` -> ``"port_top"``."""
     if wheel not in WHEELS:
@@ -314,11 +318,18 @@ class BodyModel:
         Returns
         -------
         ModalBasis
+
+        Raises
+        ------
+        ConfigError
+            When the basis holds more than six rigid-body modes: one body (what a model
+            definition is checked to be) has at most six, so more is a mechanism or a part held
+            by too few supports.
         """
         if structure is None:
             structure = self.on_rails() if self.wheels else self.restrained()
         system = assemble(structure)
-        return modal_analysis(
+        basis = modal_analysis(
             system.stiffness,
             system.mass,
             n_modes=n_modes,
@@ -326,6 +337,14 @@ class BodyModel:
             transform=system.transform,
             nodes=system.nodes,
         )
+        n_rigid = int(np.count_nonzero(basis.is_rigid))
+        if n_rigid > MAX_RIGID_MODES:
+            raise ConfigError(
+                f"model {self.name!r}: {n_rigid} rigid-body modes (zero-frequency) among the "
+                f"first {basis.n_modes}; one body has at most {MAX_RIGID_MODES}: a part of the "
+                "model is a mechanism or held by too few supports (fix, spring or join it)"
+            )
+        return basis
 
 
 # Directions, for readers of this module.

@@ -284,3 +284,18 @@ def test_a_point_joined_to_nothing_is_refused_unless_fully_fixed(tmp_path):
         read_definition(write(tmp_path, partly))
     fully = text + '\n[[fixed]]\npoint = "spare"\ndofs = ["ux", "uy", "uz", "rx", "ry", "rz"]\n'
     read_definition(write(tmp_path, fully))
+
+
+def test_a_part_held_by_too_few_supports_shows_as_extra_rigid_body_modes(tmp_path):
+    """The part "right" is held to the ground by one spring along z only: the connectivity
+    check accepts it (it is held), the modes count 6 + 5 rigid-body modes and are refused."""
+    text = TWO_BARS.replace('points = ["b", "c"]', 'points = ["c", "d"]')
+    text = text.replace("c = [2.0, 0.0, 0.5]", "c = [2.0, 0.0, 0.5]\nd = [3.0, 0.0, 0.5]")
+    text += '\n[[springs]]\npoint = "c"\nto = "ground"\ndofs = ["uz"]\nstiffness = 1.0e6\n'
+    model = read_definition(write(tmp_path, text)).build()
+    with pytest.raises(ConfigError) as info:
+        model.modes(n_modes=14)
+    assert str(info.value).startswith(
+        "model 'probe': 11 rigid-body modes (zero-frequency) among the first 14; one body has "
+        "at most 6"
+    )
