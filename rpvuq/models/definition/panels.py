@@ -196,7 +196,7 @@ def read_panel(builder, entry: Any, p: str, part: str) -> None:
     """Check and mesh one ``[[panels]]`` entry into ``builder.panels``."""
     entry = _keys(entry, p, ("name", "section", "points", "elements"), ("orientation", "drilling"))
     name = _text(entry["name"], f"{p}.name")
-    if any(q["name"] == name for q in builder.panels):
+    if name in builder.panel_names:
         raise ConfigError(f"{p}.name = {name!r}: panel defined twice")
     section = _text(entry["section"], f"{p}.section")
     if section not in builder.shell_sections:
@@ -247,6 +247,7 @@ def read_panel(builder, entry: Any, p: str, part: str) -> None:
         shell_frame(np.asarray(builder.coords)[conn], orientation)
     except ConfigError as exc:
         raise ConfigError(f"{p}: {exc}") from None
+    builder.panel_names.add(name)
     builder.panels.append(
         {
             "name": name,

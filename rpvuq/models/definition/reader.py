@@ -149,6 +149,9 @@ class _Builder:
         self.masses: list[dict] = []
         self.springs: list[dict] = []
         self.rigid_links: list[tuple[int, int]] = []
+        self.member_by_name: dict[str, dict] = {}  # look-ups in O(1): a file may hold 1e5
+        self.panel_names: set[str] = set()
+        self.slaves: set[int] = set()
         self.fixed: list[int] = []
         self.rails: list[dict] = []
         self.wheels: list[dict] = []
@@ -328,7 +331,7 @@ class _Builder:
     def _member(self, entry, p, part):
         entry = _keys(entry, p, ("name", "section", "points", "elements"), ("orientation", "j"))
         name = _text(entry["name"], f"{p}.name")
-        if any(m["name"] == name for m in self.members):
+        if name in self.member_by_name:
             raise ConfigError(f"{p}.name = {name!r}: member defined twice")
         section = _text(entry["section"], f"{p}.section")
         if section not in self.sections:
@@ -388,16 +391,16 @@ class _Builder:
                 self.node_part.append(part)
                 chain.append(len(self.coords) - 1)
             chain.append(b)
-        self.members.append(
-            {
-                "name": name,
-                "section": section,
-                "nodes": np.array(chain, dtype=np.int64),
-                "orientation": orientation,
-                "part": part,
-                "path": p,
-            }
-        )
+        member = {
+            "name": name,
+            "section": section,
+            "nodes": np.array(chain, dtype=np.int64),
+            "orientation": orientation,
+            "part": part,
+            "path": p,
+        }
+        self.members.append(member)
+        self.member_by_name[name] = member
 
     def _mass(self, entry, p, part):
         entry = _keys(entry, p, ("point", "mass"), ("inertia",))
@@ -441,9 +444,10 @@ class _Builder:
             node = self.node_of(s, f"{p}.slaves[{k}]")
             if node == master:
                 raise ConfigError(f"{p}.slaves[{k}] = {s!r}: the master cannot be its own slave")
-            if any(link[1] == node for link in self.rigid_links):
+            if node in self.slaves:
                 raise ConfigError(f"{p}.slaves[{k}] = {s!r}: already a slave of another link")
             self.rigid_links.append((master, node))
+            self.slaves.add(node)
 
     def _panel(self, entry, p, part):
         read_panel(self, entry, p, part)
@@ -460,9 +464,8 @@ class _Builder:
 
     def _member_chain(self, value, path):
         name = _text(value, path, what="a member name")
-        for m in self.members:
-            if m["name"] == name:
-                return m
+        if name in self.member_by_name:
+            return self.member_by_name[name]
         raise ConfigError(f"{path} = {name!r}: no such member")
 
     def _rail(self, entry, p, part):
