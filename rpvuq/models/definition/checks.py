@@ -1,5 +1,8 @@
-"""Checking helpers of the model-definition reader: typed values with key paths in the messages,
-parameter expressions (``"4.0e-6 * frame_bending"``) and repeated entries (``i = [first, last]``).
+"""Checking helpers of the model-definition reader: typed values with key paths in the messages
+(the shared rules of :mod:`rpvuq.checks`), parameter expressions (``"4.0e-6 * frame_bending"``)
+and repeated entries (``i = [first, last]``); the physical range of every kind of value (so no
+value a file can hold overflows in the build) and the size caps a definition may expand to
+(checked before the nodes are made), each with the arithmetic behind it.
 """
 
 import math
