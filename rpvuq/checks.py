@@ -33,6 +33,7 @@ __all__ = [
     "bad_type",
     "not_accepted",
     "out_of_range",
+    "real",
 ]
 
 
@@ -59,13 +60,15 @@ def _is_bool(value: Any) -> bool:
 @dataclass(frozen=True)
 class Real:
     """A finite real number, optionally bounded; ints (and numpy scalars) are accepted, bools
-    are not."""
+    are not. ``or_zero``: 0 is accepted besides the range (a density or a point mass that is
+    either absent or physical, never subnormal)."""
 
     lo: float | None = None
     hi: float | None = None
     lo_open: bool = False
     hi_open: bool = False
     unit: str = ""
+    or_zero: bool = False
 
     def describe(self) -> str:
         if self.lo is not None and self.hi is not None:
@@ -79,10 +82,15 @@ class Real:
             text = f"a number {'<' if self.hi_open else '<='} {self.hi:g}"
         else:
             text = "a finite number"
+        if self.or_zero:
+            text = f"0 or {text}"
         return f"{text} [{self.unit}]" if self.unit else text
 
     def check(self, value: Any, name: str) -> float:
-        """``float(value)``, or a ConfigError naming ``name``."""
+        """``float(value)``, or a ConfigError naming ``name`` (a 0-d numpy array counts as its
+        scalar)."""
+        if getattr(value, "shape", None) == () and hasattr(value, "item"):
+            value = value.item()
         if _is_bool(value) or not isinstance(value, numbers.Real):
             raise bad_type(name, value, self.describe())
         try:
@@ -91,11 +99,34 @@ class Real:
             raise out_of_range(name, value, self.describe()) from None
         if not math.isfinite(number):
             raise out_of_range(name, value, self.describe())
+        if self.or_zero and number == 0.0:
+            return number
         too_low = self.lo is not None and (number <= self.lo if self.lo_open else number < self.lo)
         too_high = self.hi is not None and (number >= self.hi if self.hi_open else number > self.hi)
         if too_low or too_high:
             raise out_of_range(name, value, self.describe())
         return number
+
+
+def real(
+    name: str,
+    value: Any,
+    *,
+    lo: float | None = None,
+    hi: float | None = None,
+    lo_open: bool = False,
+    hi_open: bool = False,
+    unit: str = "",
+) -> float:
+    """A kernel's check of one scalar argument: ``Real(lo, hi, ...).check(value, name)``, the
+    argument's own name first as the kernel's signature reads.
+
+    >>> real("damping", -1.0, lo=0.0, unit="N s/m")
+    Traceback (most recent call last):
+    ...
+    rpvuq.errors.ConfigError: damping = -1.0 is out of range: expected a number >= 0 [N s/m]
+    """
+    return Real(lo, hi, lo_open=lo_open, hi_open=hi_open, unit=unit).check(value, name)
 
 
 @dataclass(frozen=True)
