@@ -371,7 +371,7 @@ def test_modes_of_a_model_file_with_a_bad_field_names_the_key(tmp_path, capsys):
     assert main(["modes", str(path)]) == EXIT_BAD_INPUT
     _, err = capsys.readouterr()
     line = one_error_line(err)
-    assert "materials.steel.rho = -1.0" in line and ">= 0" in line
+    assert "materials.steel.rho = -1.0" in line and "out of range" in line
 
 
 # --------------------------------------------------------------------------------------------
