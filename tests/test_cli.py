@@ -19,7 +19,7 @@ from rpvuq.cli import EXIT_BAD_INPUT, EXIT_ERROR, EXIT_NOT_CONVERGED, EXIT_OK, m
 from rpvuq.config import load_case
 from rpvuq.errors import ConvergenceError, RpvuqError
 from rpvuq.io import read_dataset
-from rpvuq.study import STUDIES, Study
+from rpvuq.study import STUDIES, Study, study_of
 
 EXPERIMENTS = Path(__file__).resolve().parents[1] / "experiments" / "beam"
 DEFAULT_CASE = EXPERIMENTS / "simply_supported_moving_force.toml"
@@ -164,7 +164,7 @@ def test_modes_rejects_a_mode_count_outside_the_free_dofs(tmp_path, capsys):
 def stand_in_solver(monkeypatch, run):
     """Register ``run`` as the beam_moving_load study (its modes unchanged)."""
     kind = "beam_moving_load"
-    monkeypatch.setitem(STUDIES, kind, Study(run=run, modes=STUDIES[kind].modes))
+    monkeypatch.setitem(STUDIES, kind, Study(run=run, modes=study_of(kind).modes))
 
 
 def fake_result(case) -> xr.Dataset:

@@ -497,6 +497,7 @@ class BeamMovingLoadCase(Case):
     """
 
     KIND: ClassVar[str] = "beam_moving_load"
+    STUDY: ClassVar[str] = "rpvuq.study.beam"
     _TABLES: ClassVar[tuple[str, ...]] = ("case", "beam", "vehicles", "motion", "profile", "solver")
 
     case: CaseInfo

@@ -458,6 +458,7 @@ class LaunchCase(Case):
     """
 
     KIND: ClassVar[str] = "launch"
+    STUDY: ClassVar[str] = "rpvuq.study.launch"
     _TABLES: ClassVar[tuple[str, ...]] = (
         "case",
         "models",

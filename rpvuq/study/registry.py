@@ -5,18 +5,24 @@ A case kind registers its study here (:func:`register_study`) next to its case c
 :func:`case_modes` and never dispatch on the kind themselves.
 """
 
+from __future__ import annotations
+
 import importlib
+import importlib.metadata
 import json
 import re
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
-import xarray as xr
 
-from rpvuq.config import case_to_dict
+from rpvuq.config import CASE_KINDS, case_to_dict
 from rpvuq.errors import ConfigError, RpvuqError
+
+if TYPE_CHECKING:  # xarray is imported by the studies that build Datasets, not to check a case
+    import xarray as xr
 
 __all__ = [
     "STUDIES",
@@ -27,6 +33,7 @@ __all__ = [
     "provenance",
     "register_study",
     "run_case",
+    "study_of",
 ]
 
 
@@ -66,11 +73,25 @@ def register_study(kind: str, *, run, modes, check=None) -> Study:
     return study
 
 
+def study_of(kind: str) -> Study:
+    """The registered study of the case kind ``kind``, its module imported on first use."""
+    if kind not in STUDIES:
+        home = getattr(CASE_KINDS.get(kind), "STUDY", None)
+        if isinstance(home, str):
+            importlib.import_module(home)  # registers the kind's study
+    if kind not in STUDIES:
+        raise ConfigError(
+            f"case.kind = {kind!r}: no study for this kind; accepted: "
+            + ", ".join(map(repr, sorted(CASE_KINDS)))
+        )
+    return STUDIES[kind]
+
+
 def _study(case) -> Study:
     kind = getattr(case, "kind", None)
     home = getattr(type(case), "STUDY", None)
     if kind not in STUDIES and isinstance(home, str):
-        importlib.import_module(home)  # a kind whose study lives in a layer above (rpvuq.uq)
+        importlib.import_module(home)  # the module of the kind's study registers it
     if kind not in STUDIES:
         raise ConfigError(
             f"case.kind = {kind!r}: no study for this kind; accepted: "
@@ -95,7 +116,7 @@ def provenance(case) -> dict[str, str]:
         "rpvuq_version": __version__,
         "numpy_version": np.__version__,
         "scipy_version": scipy.__version__,
-        "xarray_version": xr.__version__,
+        "xarray_version": importlib.metadata.version("xarray"),
     }
 
 

@@ -7,7 +7,7 @@ import pytest
 
 from rpvuq.config import case_to_dict, parse_case
 from rpvuq.errors import ConfigError, ConvergenceError
-from rpvuq.study import STUDIES, case_modes, launch, run_case
+from rpvuq.study import STUDIES, case_modes, launch, run_case, study_of
 from rpvuq.study.keys import case_keys, translate
 from rpvuq.vsi.toy_bodies import toy_launcher, toy_vehicle
 
@@ -125,7 +125,7 @@ def test_a_numerical_fault_in_a_solve_is_an_rpvuq_error(monkeypatch):
     from rpvuq.study import Study
 
     case = parse_case(BEAM)
-    modes = STUDIES["beam_moving_load"].modes
+    modes = study_of("beam_moving_load").modes
 
     def with_run(error):
         def run(_case):
