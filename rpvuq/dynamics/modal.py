@@ -36,6 +36,7 @@ boundary states are propagated sequentially (``x_{(b+1)L} = A^L x̃_b + …``). 
 samples to round-off; ``backend`` picks one explicitly (the tests compare them).
 """
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -59,8 +60,14 @@ BACKENDS = ("auto", "numba", "numpy")
 
 _SERIES_LIMIT = 1.0  # nondimensional step w = ω Δt below which exp(N) is summed as a series
 _SERIES_TERMS = 40  # ‖N‖ ≤ 4 for w < 1, so 4⁴⁰/40! ≈ 1e-24: far below round-off
+_SERIES_POWERS = 64  # powers A^0 … A^63 by doubling (the first _SERIES_TERMS are used)
+#: 1 / (j + k)! for k = 0, 1, 2 (rows) and j < _SERIES_TERMS (columns)
+_INVERSE_FACTORIALS = np.array(
+    [[1.0 / math.factorial(j + k) for j in range(_SERIES_TERMS)] for k in range(3)]
+)
 _BLOCK = 64  # steps per block in the numpy kernel
-_LANE_GROUP = 8  # lanes interleaved per parallel task in the numba kernel
+_LANE_GROUP = 8  # lanes interleaved per task in the numba kernel
+_PARALLEL_FROM = 1 << 20  # lane-steps from which the numba kernel runs lanes in parallel
 _CHUNK_ELEMENTS = 2_000_000  # lane-chunk size of the numpy kernel (about 16 MB per buffer)
 
 
@@ -199,19 +206,36 @@ def _check_dt(dt) -> float:
 
 
 def _series_exponential(w: np.ndarray, zeta: np.ndarray) -> np.ndarray:
-    """Top two rows of exp(N) for the scaled 4 × 4 step matrix, by its Taylor series."""
-    n = np.zeros((w.size, 4, 4))
-    n[:, 0, 1] = 1.0
-    n[:, 1, 0] = -(w**2)
-    n[:, 1, 1] = -2.0 * zeta * w
-    n[:, 1, 2] = 1.0
-    n[:, 2, 3] = 1.0
-    total = np.broadcast_to(np.eye(4), n.shape).copy()
-    term = total.copy()
-    for k in range(1, _SERIES_TERMS):
-        term = term @ n / k
-        total += term
-    return total[:, :2, :]
+    """Top two rows of exp(N) for the scaled 4 × 4 step matrix, by its Taylor series.
+
+    N is block upper-triangular, [[A, E], [0, J]] with the oscillator A = [[0, 1], [-w², -2ζw]],
+    E = e₂e₁ᵀ (the held load drives the velocity) and the nilpotent J = e₁e₂ᵀ (the ramp feeds
+    the held load), so the top two rows of exp(N) are [φ₀(A), φ₁(A) e₂, φ₂(A) e₂] with
+    φ_k(A) = Σ_j A^j / (j + k)!. The powers A^j, j < ``_SERIES_TERMS``, are formed by doubling
+    (A^(n..2n-1) = A^(0..n-1) A^n, one batched product per doubling) and the three sums are one
+    contraction with the table of 1 / (j + k)!: a fixed dozen array operations whatever the
+    number of terms, instead of one 4 × 4 product per term.
+    """
+    m = w.size
+    a = np.zeros((m, 2, 2))
+    a[:, 0, 1] = 1.0
+    a[:, 1, 0] = -(w**2)
+    a[:, 1, 1] = -2.0 * zeta * w
+    powers = np.empty((m, _SERIES_POWERS, 2, 2))
+    powers[:, 0] = np.eye(2)
+    powers[:, 1] = a
+    n, top = 2, a @ a  # top = A^n
+    while n < _SERIES_POWERS:
+        powers[:, n : 2 * n] = powers[:, :n] @ top[:, None]
+        n *= 2
+        if n < _SERIES_POWERS:
+            top = top @ top
+    phi = np.einsum("kj,mjab->kmab", _INVERSE_FACTORIALS, powers[:, :_SERIES_TERMS])
+    out = np.empty((m, 2, 4))
+    out[:, :, :2] = phi[0]
+    out[:, :, 2] = phi[1][:, :, 1]
+    out[:, :, 3] = phi[2][:, :, 1]
+    return out
 
 
 def _closed_form_exponential(w: np.ndarray, zeta: np.ndarray) -> np.ndarray:
@@ -388,15 +412,19 @@ def integrate_modal(
 # numba kernel: one pass along each contiguous (sample, mode) lane, lanes in parallel
 
 
-_NUMBA_KERNEL = None
+_NUMBA_KERNELS = {}
 
 
-def _numba_kernel():
-    global _NUMBA_KERNEL
-    if _NUMBA_KERNEL is None:
+def _numba_kernel(parallel: bool):
+    """The compiled kernel, lanes in parallel (``parallel``) or on the calling thread; built
+    once per variant (numba imported here, lazily; the variant is part of the closure, hence of
+    numba's cache key)."""
+    if parallel not in _NUMBA_KERNELS:
         from numba import njit, prange
 
-        @njit(parallel=True, cache=True)
+        tasks = prange if parallel else range
+
+        @njit(parallel=parallel, cache=True)
         def kernel(force, coef, damp, stiff, q0, qd0, q, qd, qdd, want_q, want_qd, want_qdd):
             # lanes run in groups so that independent recursions interleave and hide the
             # latency of each lane's dependency chain; every lane still reads and writes its
@@ -404,7 +432,7 @@ def _numba_kernel():
             n_lanes, nt = force.shape
             m = coef.shape[1]
             group = _LANE_GROUP
-            for g in prange((n_lanes + group - 1) // group):
+            for g in tasks((n_lanes + group - 1) // group):
                 first = g * group
                 size = min(group, n_lanes - first)
                 c = np.empty((10, group))
@@ -439,8 +467,8 @@ def _numba_kernel():
                             vs[j] = (c[6, j] * fk + c[7, j] * df) + (c[4, j] * qk + c[5, j] * vk)
                             fs[j] = fn
 
-        _NUMBA_KERNEL = kernel
-    return _NUMBA_KERNEL
+        _NUMBA_KERNELS[parallel] = kernel
+    return _NUMBA_KERNELS[parallel]
 
 
 def _run_numba(force, coef, damp, stiff, q0, qd0, q, qd, qdd):
@@ -450,7 +478,9 @@ def _run_numba(force, coef, damp, stiff, q0, qd0, q, qd, qdd):
     def flat(arr):
         return dummy if arr is None else arr.reshape(n_batch * m, nt)
 
-    _numba_kernel()(
+    # a parallel launch costs tens of microseconds (milliseconds on a loaded machine): small
+    # problems run on the calling thread
+    _numba_kernel(n_batch * m * nt >= _PARALLEL_FROM)(
         force.reshape(n_batch * m, nt),
         coef.as_array(),
         damp,
