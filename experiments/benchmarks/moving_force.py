@@ -25,6 +25,7 @@ Part of ``experiments/benchmarks/run.py``; ``--only moving_force`` runs it alone
 
 from __future__ import annotations
 
+import math
 import os
 import tempfile
 import time
@@ -34,7 +35,10 @@ import numpy as np
 from common import Row, flop_rate
 
 from rpvuq.config import parse_case
+from rpvuq.fe.planar_beam import planar_beam
 from rpvuq.study.beam import run_beam_moving_load
+from rpvuq.vsi.discretisation import modal_discretisation
+from rpvuq.vsi.moving_force import moving_force_response
 
 # A 25 m steel railway-bridge-like beam (the classic Fryba example scale).
 LENGTH = 25.0  # m
@@ -43,7 +47,9 @@ MASS_PER_LENGTH = 1.0e4  # kg/m
 FORCE = 1.0e5  # N
 DAMPING_RATIO = 0.02
 FREE_VIBRATION_PERIODS = 2.0  # of the fundamental, after the force leaves
-MODES = 10  # rpvuq modes (Fryba reference: 60)
+#: rpvuq's discretisations, cheapest first: (elements, modes); each is refined in the time step
+#: and the fastest one that meets the target is timed (Fryba reference: 60 modes)
+SETTINGS = ((4, 4), (8, 6), (16, 10), (40, 10))
 FLOPS_PER_MODE_STEP = 30
 
 
@@ -130,8 +136,28 @@ def reference_daf(speed: float, free_time: float) -> float:
     return best / static_midspan()
 
 
-def rpvuq_run(speed: float, free_time: float, time_step: float, modes: int):
-    """One rpvuq modal run; returns (seconds, DAF)."""
+def rpvuq_run(speed: float, free_time: float, time_step: float, elements: int, modes: int):
+    """One rpvuq run through the kernel API; returns (seconds, DAF).
+
+    Timed: the planar beam (:func:`rpvuq.fe.planar_beam.planar_beam`), its modal
+    discretisation (modes by LAPACK), and :func:`rpvuq.vsi.moving_force.moving_force_response`
+    (modal force of the moving load, exact recursion), i.e. everything from the beam's data to
+    the mid-span history: the path that ``run_beam_moving_load`` takes below its case layer.
+    """
+    start = time.perf_counter()
+    beam = planar_beam(LENGTH, FLEXURAL_RIGIDITY, MASS_PER_LENGTH, "simply_supported", elements)
+    disc = modal_discretisation(beam, modes, DAMPING_RATIO)
+    # the grid of the case layer: BeamMovingLoadCase.n_steps
+    n_steps = math.ceil((LENGTH / speed + free_time) / time_step - 1e-9)
+    resp = moving_force_response(disc, [FORCE], [0.0], speed, time_step=time_step, n_steps=n_steps)
+    daf = float(-resp.midspan_deflection.min()) / static_midspan()
+    return time.perf_counter() - start, daf
+
+
+def rpvuq_case_run(speed: float, free_time: float, time_step: float, elements: int, modes: int):
+    """The same run through the case layer (``parse_case`` + ``run_beam_moving_load``, which
+    labels the result as an xarray Dataset); returns (seconds, DAF)."""
+    start = time.perf_counter()
     case = parse_case(
         {
             "case": {"kind": "beam_moving_load", "name": "bench_moving_force"},
@@ -141,7 +167,7 @@ def rpvuq_run(speed: float, free_time: float, time_step: float, modes: int):
                 "mass_per_length": MASS_PER_LENGTH,
                 "damping_ratio": DAMPING_RATIO,
                 "supports": "simply_supported",
-                "elements": 40,
+                "elements": elements,
             },
             "vehicles": [{"kind": "force", "position": 0.0, "force": FORCE}],
             "motion": {"speed": speed, "acceleration": 0.0},
@@ -156,7 +182,6 @@ def rpvuq_run(speed: float, free_time: float, time_step: float, modes: int):
         },
         base_dir=Path.cwd(),
     )
-    start = time.perf_counter()
     ds = run_beam_moving_load(case)
     elapsed = time.perf_counter() - start
     daf = float(-ds["midspan_deflection"].min()) / static_midspan()
@@ -281,8 +306,29 @@ def import_opensees():
         return ops
 
 
+def cheapest_rpvuq(start_step, target, ref, repeat, **common):
+    """(seconds, DAF error, dt, elements, modes) of the fastest rpvuq setting meeting ``target``
+    (SETTINGS in order, each refined in dt; stops once a finer setting is slower)."""
+    best = None
+    for elements, modes in SETTINGS:
+        setting = {"elements": elements, "modes": modes, **common}
+        try:
+            dt, _, err = refine(rpvuq_run, start_step, target, ref, **setting)
+        except RuntimeError:
+            continue
+        t = best_time(rpvuq_run, repeat, time_step=dt, **setting)
+        if best is None or t < best[0]:
+            best = (t, err, dt, elements, modes)
+        else:
+            break
+    if best is None:
+        raise RuntimeError(f"rpvuq did not reach {target} with the settings {SETTINGS}")
+    return best
+
+
 def run(quick: bool) -> list:
-    """Rows of the table: one per (target, alpha); see the module docstring."""
+    """Rows of the table: per (target, alpha) the kernel API and the case layer; see the module
+    docstring."""
     alphas = [0.5] if quick else [0.25, 0.5, 1.0]
     targets = [1e-3] if quick else [1e-3, 1e-4]
     repeat = 1 if quick else 3
@@ -296,6 +342,7 @@ def run(quick: bool) -> list:
     period = 2.0 * np.pi / first_frequency_rad()
     free_time = FREE_VIBRATION_PERIODS * period
     rows = []
+    peer = "OpenSeesPy (per-node Path, Newmark)"
     for target in targets:
         for alpha in alphas:
             speed = speed_for_alpha(alpha)
@@ -303,23 +350,40 @@ def run(quick: bool) -> list:
             common = {"speed": speed, "free_time": free_time}
             # a tenth of the period, and at least 10 steps over the crossing (rpvuq's rule)
             start_step = min(period, LENGTH / speed) / 10
-            dt_r, _, err_r = refine(rpvuq_run, start_step, target, ref, modes=MODES, **common)
-            # rpvuq runs take milliseconds: more repeats cost nothing and steady the minimum
-            t_r = best_time(rpvuq_run, 3 if quick else 10, time_step=dt_r, modes=MODES, **common)
+            # rpvuq runs take a fraction of a millisecond: many repeats steady the minimum
+            t_r, err_r, dt_r, el_r, modes_r = cheapest_rpvuq(
+                start_step, target, ref, 5 if quick else 30, **common
+            )
+            setting = {"elements": el_r, "modes": modes_r, "time_step": dt_r, **common}
+            t_case = best_time(rpvuq_case_run, 3 if quick else 10, **setting)
             n_steps = (LENGTH / speed + free_time) / dt_r
-            flops = FLOPS_PER_MODE_STEP * MODES * n_steps
+            flops = FLOPS_PER_MODE_STEP * modes_r * n_steps
+            label = f"moving force, DAF within {target:g} of Fryba, alpha {alpha:g}"
+            rpvuq_size = f"rpvuq {el_r} el, {modes_r} modes, dt {dt_r:.2g} s (err {err_r:.1e})"
             row = Row(
-                benchmark=f"moving force, DAF within {target:g} of Fryba, alpha {alpha:g}",
-                size=f"rpvuq {MODES} modes, dt {dt_r:.2g} s (err {err_r:.1e})",
+                benchmark=label,
+                size=rpvuq_size,
                 rpvuq_s=t_r,
-                peer="OpenSeesPy (per-node Path, Newmark)",
+                peer=peer,
                 estimate_s=flops / flop_rate(),
                 estimate=f"{FLOPS_PER_MODE_STEP} flop x modes x steps",
                 target=">= 50x",
+                note="rpvuq: planar_beam + modal_discretisation + moving_force_response "
+                "(kernel API, beam data to mid-span history); ",
             )
-            rows.append(row)
+            case_row = Row(
+                benchmark=f"{label}, via the case layer",
+                size=rpvuq_size,
+                rpvuq_s=t_case,
+                peer=peer,
+                estimate_s=flops / flop_rate(),
+                estimate=row.estimate,
+                note="rpvuq: parse_case + run_beam_moving_load (same kernel, xarray Dataset); ",
+            )
+            rows += [row, case_row]
             if missing:
-                row.note = missing
+                row.note += missing
+                case_row.note += missing
                 continue
             best = None
             for elements in meshes:
@@ -335,13 +399,14 @@ def run(quick: bool) -> list:
                 else:
                     break  # finer meshes only cost more from here on
             if best is None:
-                row.note = f"OpenSees did not reach the target with up to {meshes[-1]} elements"
-                row.met = None
+                for r in (row, case_row):
+                    r.note += f"OpenSees did not reach the target with up to {meshes[-1]} elements"
                 continue
             elements, dt_o, err_o, t_o = best
-            row.peer_s = t_o
+            row.peer_s = case_row.peer_s = t_o
             row.met = t_o / t_r >= 50.0
-            row.note = f"OpenSees {elements} el, dt {dt_o:.2g} s (err {err_o:.1e}); set-up incl."
+            for r in (row, case_row):
+                r.note += f"OpenSees {elements} el, dt {dt_o:.2g} s (err {err_o:.1e}); set-up incl."
     if quick:
         for row in rows:
             row.size += f"; quick: {size}, {meshes[-1]} el max"

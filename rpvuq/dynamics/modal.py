@@ -275,7 +275,11 @@ def step_coefficients(omega, zeta, dt) -> StepCoefficients:
         The recursion, each coefficient shaped (m,).
     """
     omega, zeta = _check_modes(omega, zeta)
-    dt = _check_dt(dt)
+    return _step_coefficients(omega, zeta, _check_dt(dt))
+
+
+def _step_coefficients(omega, zeta, dt) -> StepCoefficients:
+    """:func:`step_coefficients` on checked arguments (numpy)."""
     w = omega * dt
     e = np.empty((w.size, 2, 4))
     small = w < _SERIES_LIMIT
@@ -384,7 +388,11 @@ def integrate_modal(
         raise ConfigError("backend='numba' needs numba installed; use 'numpy' or 'auto'")
     use_numba = backend == "numba" or (backend == "auto" and numba_available())
 
-    coef = step_coefficients(omega, zeta, dt)
+    # the numba backend computes the coefficients in its compiled code (the same formulas,
+    # per mode: microseconds instead of a dozen numpy calls per branch)
+    coef = (
+        _numba_coefficients(omega, zeta, dt) if use_numba else _step_coefficients(omega, zeta, dt)
+    )
     shape = force.shape
     m, nt = shape[-2], shape[-1]
     n_batch = int(np.prod(shape[:-2], dtype=np.int64))
@@ -471,6 +479,66 @@ def _numba_kernel(parallel: bool):
     return _NUMBA_KERNELS[parallel]
 
 
+_NUMBA_COEFFICIENTS = None
+
+
+def _numba_coefficients(omega, zeta, dt) -> np.ndarray:
+    """Rows ``(a11, a12, b_hold, b_ramp, a21, a22, c_hold, c_ramp)``, shape (8, m), of
+    :func:`step_coefficients`, compiled: the Taylor series of exp(N) term by term for w < 1,
+    the closed form otherwise (the formulas of the module docstring; equal to the numpy
+    coefficients to round-off)."""
+    global _NUMBA_COEFFICIENTS
+    if _NUMBA_COEFFICIENTS is None:
+        from numba import njit
+
+        @njit(cache=True)
+        def coefficients(omega, zeta, dt):
+            m = omega.size
+            out = np.empty((8, m))
+            e = np.empty((2, 4))
+            for i in range(m):
+                w = omega[i] * dt
+                z = zeta[i]
+                if w < _SERIES_LIMIT:
+                    n = np.zeros((4, 4))
+                    n[0, 1] = 1.0
+                    n[1, 0] = -(w * w)
+                    n[1, 1] = -2.0 * z * w
+                    n[1, 2] = 1.0
+                    n[2, 3] = 1.0
+                    total = np.eye(4)
+                    term = np.eye(4)
+                    for k in range(1, _SERIES_TERMS):
+                        term = (term @ n) / k
+                        total += term
+                    e[:, :] = total[:2, :]
+                else:
+                    wd = w * np.sqrt(1.0 - z * z)
+                    decay = np.exp(-z * w)
+                    cos = np.cos(wd)
+                    sinc = np.sin(wd) / wd if wd != 0.0 else 1.0
+                    a00 = decay * (cos + z * w * sinc)
+                    a01 = decay * sinc
+                    a10 = -(w * w) * decay * sinc
+                    a11 = decay * (cos - z * w * sinc)
+                    p1_0 = (-2.0 * z * w * a01 - (a11 - 1.0)) / (w * w)
+                    p2_0 = (-2.0 * z * w * p1_0 - (a01 - 1.0)) / (w * w)
+                    e[0, 0], e[0, 1], e[0, 2], e[0, 3] = a00, a01, p1_0, p2_0
+                    e[1, 0], e[1, 1], e[1, 2], e[1, 3] = a10, a11, a01, p1_0
+                out[0, i] = e[0, 0]
+                out[1, i] = dt * e[0, 1]
+                out[2, i] = dt * dt * e[0, 2]
+                out[3, i] = dt * dt * e[0, 3]
+                out[4, i] = e[1, 0] / dt
+                out[5, i] = e[1, 1]
+                out[6, i] = dt * e[1, 2]
+                out[7, i] = dt * e[1, 3]
+            return out
+
+        _NUMBA_COEFFICIENTS = coefficients
+    return _NUMBA_COEFFICIENTS(omega, zeta, float(dt))
+
+
 def _run_numba(force, coef, damp, stiff, q0, qd0, q, qd, qdd):
     n_batch, m, nt = force.shape
     dummy = np.empty((1, 1))
@@ -482,7 +550,7 @@ def _run_numba(force, coef, damp, stiff, q0, qd0, q, qd, qdd):
     # problems run on the calling thread
     _numba_kernel(n_batch * m * nt >= _PARALLEL_FROM)(
         force.reshape(n_batch * m, nt),
-        coef.as_array(),
+        coef,
         damp,
         stiff,
         q0.reshape(-1),

@@ -31,7 +31,7 @@ from rpvuq.fe.shape import BeamLine
 __all__ = ["PLANAR_SUPPORTS", "PlanarBeam", "planar_beam", "planar_beam_modes"]
 
 _SHIFT_HZ = 0.1  # shift of the inverted pencil [Hz] (rpvuq.fe.modal's default)
-_RIGID_RELATIVE = 1e-12  # eigenvalues below this times max K_ii / M_ii are rigid-body modes
+_RIGID_HZ = 1e-3  # modes below this frequency [Hz] are rigid-body modes (as rpvuq.fe.modal)
 
 #: Restrained (node, local dof) pairs per support condition: local dof 0 is w, 1 is ry; node 0
 #: is the end at x = 0, node -1 the end at x = length (``cantilever``: clamped at x = 0).
@@ -144,15 +144,19 @@ def planar_beam(length, flexural_rigidity, mass_per_length, supports, elements) 
     n_dof = 2 * (n_el + 1)
     k_full = np.zeros((n_dof, n_dof))
     m_full = np.zeros((n_dof, n_dof))
-    # every element adds its 4 × 4 block at rows/columns 2e .. 2e + 3: add the blocks through
-    # four strided views of the diagonal band (one numpy operation per block entry row)
-    first = 2 * np.arange(n_el)
-    for a in range(4):
-        for b in range(4):
-            k_full[first + a, first + b] += ke[a, b]
-            m_full[first + a, first + b] += me[a, b]
+    # element e adds its 4 × 4 block at rows/columns 2e … 2e + 3: a strided (n_el, 4, 4) view
+    # of the blocks, filled in two passes (even, then odd elements: blocks that do not overlap)
+    for full, block in ((k_full, ke), (m_full, me)):
+        step = full.strides
+        blocks = np.lib.stride_tricks.as_strided(
+            full, shape=(n_el, 4, 4), strides=(2 * (step[0] + step[1]), step[0], step[1])
+        )
+        blocks[0::2] += block
+        blocks[1::2] += block
     fixed = [2 * (node % (n_el + 1)) + dof for node, dof in PLANAR_SUPPORTS[supports]]
-    free = np.setdiff1d(np.arange(n_dof), fixed)
+    is_free = np.ones(n_dof, bool)
+    is_free[fixed] = False
+    free = np.flatnonzero(is_free)
     nodes = np.arange(n_el + 1)
     line = BeamLine(
         coordinates=np.linspace(0.0, float(length), n_el + 1),
@@ -179,9 +183,9 @@ def planar_beam_modes(beam: PlanarBeam, n_modes: int) -> tuple[np.ndarray, np.nd
 
     Solves ``K φ = ω² M φ`` on the free dofs with LAPACK ``dsygvx`` (dense, only the wanted
     eigenpairs) on the inverted pencil ``M φ = μ (K - σ M) φ`` (σ = -(2π · 0.1 Hz)²), so that the
-    lowest frequencies come out to round-off relative to themselves. Eigenvalues ``ω²`` below
-    ``1e-12`` times the largest diagonal ratio ``K_ii / M_ii`` (the rigid-body modes of a free
-    beam, which come out as round-off) are set to zero.
+    lowest frequencies come out to round-off relative to themselves. Modes below 1 mHz (the
+    rigid-body modes of a free beam, which come out as round-off) get ``ω = 0``, the rule of
+    :func:`rpvuq.fe.modal.modal_analysis`.
 
     Parameters
     ----------
@@ -223,8 +227,7 @@ def planar_beam_modes(beam: PlanarBeam, n_modes: int) -> tuple[np.ndarray, np.nd
     mu, vec = mu[k - 1 :: -1], vec[:, k - 1 :: -1]
     lam = sigma + 1.0 / mu
     vec = vec / np.sqrt(mu)
-    scale = np.max(np.diag(beam.stiffness) / np.diag(m))
-    omega = np.sqrt(np.where(lam > _RIGID_RELATIVE * scale, lam, 0.0))
+    omega = np.sqrt(np.where(lam >= (2.0 * np.pi * _RIGID_HZ) ** 2, lam, 0.0))
     shapes = np.zeros((beam.n_dof, int(n_modes)))
     shapes[beam.free] = vec
     w = shapes[0::2]

@@ -58,6 +58,11 @@ def hermite(xi, length):
     h = np.broadcast_to(np.asarray(length, dtype=float), xi.shape)
     if not np.all(np.isfinite(h)) or np.any(h <= 0):
         raise ConfigError(f"length must be finite and > 0, got {length!r}")
+    return _hermite(xi, h)
+
+
+def _hermite(xi, h):
+    """:func:`hermite` on checked arrays: ``xi`` (p,) in [0, 1], ``h`` (p,) > 0."""
     x2, x3 = xi * xi, xi * xi * xi
     n = np.stack([1 - 3 * x2 + 2 * x3, h * (xi - 2 * x2 + x3), 3 * x2 - 2 * x3, h * (x3 - x2)], 1)
     d = np.stack(
@@ -202,7 +207,7 @@ class BeamLine:
         h = c[element + 1] - c[element]
         xi = np.where(on_line, (x - c[element]) / h, 0.0)
         xi = np.clip(xi, 0.0, 1.0)
-        n, d, dd = hermite(xi, h)
+        n, d, dd = _hermite(xi, h)  # xi in [0, 1] and h > 0 by construction
         sign = np.array([1.0, self.rotation_sign, 1.0, self.rotation_sign])
         mask = on_line[:, None] * sign
         dofs = np.stack(
@@ -215,6 +220,42 @@ class BeamLine:
             axis=1,
         )
         return LineShape(x=x, dofs=dofs, N=n * mask, N_x=d * mask, N_xx=dd * mask, on_line=on_line)
+
+    def deflection_rows(self, x):
+        """The ``dofs`` and ``N`` of :meth:`evaluate` only (deflection, no derivatives).
+
+        Parameters
+        ----------
+        x : array_like, shape (p,)
+            Positions along the line [m]; points outside it get zero coefficients.
+
+        Returns
+        -------
+        dofs : ndarray of int, shape (p, 4)
+        N : ndarray, shape (p, 4)
+            As in :class:`LineShape` [1, 1/m … per dof unit]: ``w(x) = Σ_k N[:, k] u[dofs[:, k]]``.
+        """
+        x = np.atleast_1d(np.asarray(x, dtype=float))
+        if x.ndim != 1 or np.any(np.isnan(x)):
+            raise ConfigError(f"x must be a 1-D array of positions (no NaN), got shape {x.shape}")
+        c = self.coordinates
+        on_line = (x >= c[0]) & (x <= c[-1])
+        element = np.clip(np.searchsorted(c, x, side="right") - 1, 0, len(c) - 2)
+        h = c[element + 1] - c[element]
+        xi = np.clip(np.where(on_line, (x - c[element]) / h, 0.0), 0.0, 1.0)
+        x2, x3 = xi * xi, xi * xi * xi
+        n = np.empty((x.size, 4))
+        n[:, 0] = 1 - 3 * x2 + 2 * x3
+        n[:, 1] = self.rotation_sign * h * (xi - 2 * x2 + x3)
+        n[:, 2] = 3 * x2 - 2 * x3
+        n[:, 3] = self.rotation_sign * h * (x3 - x2)
+        n *= on_line[:, None]
+        dofs = np.empty((x.size, 4), dtype=np.int64)
+        dofs[:, 0] = self.displacement_dofs[element]
+        dofs[:, 1] = self.rotation_dofs[element]
+        dofs[:, 2] = self.displacement_dofs[element + 1]
+        dofs[:, 3] = self.rotation_dofs[element + 1]
+        return dofs, n
 
 
 def interpolate(values, shape, which="N"):

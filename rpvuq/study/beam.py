@@ -2,10 +2,11 @@
 
 The case (:class:`rpvuq.config.BeamMovingLoadCase`) is turned into the kernels' objects:
 
-- the beam by :func:`rpvuq.models.beams.beam_model`, then a :class:`BeamDiscretisation` chosen by
-  ``solver.method``: ``"modal"`` (``solver.modes`` modes, modal damping ``beam.damping_ratio``) or
-  ``"newmark"`` (full FE beam, Rayleigh damping giving ``beam.damping_ratio`` at the first two
-  modes);
+- the beam as a :class:`BeamDiscretisation` chosen by ``solver.method``: ``"modal"``
+  (``solver.modes`` modes of :func:`rpvuq.fe.planar_beam.planar_beam`, the dense planar matrices of
+  the frame model of :func:`rpvuq.models.beams.beam_model`; modal damping ``beam.damping_ratio``)
+  or ``"newmark"`` (the full FE frame model, Rayleigh damping giving ``beam.damping_ratio`` at the
+  first two modes);
 - the vehicles (``force`` → :class:`MovingForce`, ``mass`` → :class:`MovingMass`,
   ``sprung_mass`` → :class:`SprungMass`), all moving by s(t) = speed t + acceleration t²/2 from
   their ``position``;
@@ -13,7 +14,9 @@ The case (:class:`rpvuq.config.BeamMovingLoadCase`) is turned into the kernels' 
   flat beyond the sampled range — vehicles before the beam run on rigid ground at the first
   sampled height);
 - ``solver.coupling``: ``"monolithic"`` (:func:`solve_monolithic`, Newmark average acceleration on
-  the coupled time-varying system) or ``"iterative"`` (:func:`solve_iterative`, which raises
+  the coupled time-varying system; with force vehicles only, whose matrices are the beam's own,
+  :func:`rpvuq.vsi.moving_force.moving_force_response`: exact modal integration or Newmark on the
+  constant FE matrices) or ``"iterative"`` (:func:`solve_iterative`, which raises
   :class:`rpvuq.errors.ConvergenceError` instead of returning a non-converged result).
 
 The time grid is t_k = k · time_step, k = 0 … ``case.n_steps``: from t = 0 until the last vehicle
@@ -38,13 +41,16 @@ import xarray as xr
 from rpvuq.config import BeamMovingLoadCase
 from rpvuq.errors import ConfigError, RpvuqError
 from rpvuq.fe.modal import modal_analysis_of
+from rpvuq.fe.planar_beam import planar_beam
 from rpvuq.io import modes_dataset
 from rpvuq.models.beams import beam_model
 from rpvuq.study.registry import register_study
+from rpvuq.vsi.contact import contact_response
 from rpvuq.vsi.discretisation import finite_element_discretisation, modal_discretisation
 from rpvuq.vsi.iterative import solve_iterative
 from rpvuq.vsi.monolithic import solve_monolithic
 from rpvuq.vsi.motion import MotionProfile
+from rpvuq.vsi.moving_force import moving_force_response
 from rpvuq.vsi.profile import UnevennessProfile
 from rpvuq.vsi.vehicles import MovingForce, MovingMass, SprungMass, VehicleSet
 
@@ -89,13 +95,13 @@ def problem_of_case(case: BeamMovingLoadCase):
     profile : UnevennessProfile or None
     """
     beam, solver = case.beam, case.solver
-    model = beam_model(
-        beam.length, beam.flexural_rigidity, beam.mass_per_length, beam.supports, beam.elements
-    )
+    args = (beam.length, beam.flexural_rigidity, beam.mass_per_length, beam.supports, beam.elements)
     if solver.method == "modal":
-        disc = modal_discretisation(model, solver.modes, beam.damping_ratio)
+        # the planar beam has the matrices of the frame model's free uz, ry dofs (and so its
+        # modes, to round-off) without the 3D structure and its sparse assembly
+        disc = modal_discretisation(planar_beam(*args), solver.modes, beam.damping_ratio)
     else:
-        disc = finite_element_discretisation(model, beam.damping_ratio)
+        disc = finite_element_discretisation(beam_model(*args), beam.damping_ratio)
     vehicles = VehicleSet.of(vehicles_of_case(case))
     motion = MotionProfile(x0=0.0, v0=case.motion.speed, a=case.motion.acceleration)
     profile = None
@@ -134,7 +140,31 @@ def run_beam_moving_load(case: BeamMovingLoadCase) -> xr.Dataset:
         "n_steps": case.n_steps,
         "gravity": solver.gravity,
     }
-    if solver.coupling == "monolithic":
+    if solver.coupling == "monolithic" and all(v.kind == "force" for v in case.vehicles):
+        # prescribed forces only: the beam under the moving load is the whole problem
+        beam = moving_force_response(
+            disc,
+            vehicles.force,
+            vehicles.position,
+            motion.v0,
+            motion.a,
+            time_step=solver.time_step,
+            n_steps=case.n_steps,
+        )
+        no_sprung = (np.zeros((0, beam.time.size)),) * 3
+        resp = contact_response(
+            disc,
+            vehicles,
+            motion,
+            profile,
+            beam.time,
+            beam.coords,
+            beam.velocities,
+            beam.accelerations,
+            no_sprung,
+            gravity=solver.gravity,
+        )
+    elif solver.coupling == "monolithic":
         resp = solve_monolithic(disc, vehicles, motion, profile, **common)
     else:
         resp = solve_iterative(

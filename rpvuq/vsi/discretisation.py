@@ -18,6 +18,7 @@ coefficients on the global dofs, zero off the beam); this module only multiplies
 """
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 import scipy.sparse as sp
@@ -32,6 +33,7 @@ from rpvuq.fe.modal import (
     rayleigh_coefficients,
     rayleigh_damping,
 )
+from rpvuq.fe.planar_beam import PlanarBeam, planar_beam_modes
 
 __all__ = [
     "METHODS",
@@ -103,6 +105,13 @@ class BeamDiscretisation:
     @property
     def is_sparse(self) -> bool:
         return sp.issparse(self.stiffness)
+
+    @cached_property
+    def free_ends(self) -> np.ndarray:
+        """Whether the beam's ends (x = first, last node) are free, i.e. the deflection row N
+        is not zero there: shape (2,) of bool (computed once)."""
+        ends = np.asarray(self.line.coordinates, float)[[0, -1]]
+        return np.abs(self.rows(ends).N).max(axis=1) > 0.0
 
     def rows(self, x) -> ContactRows:
         """Shape rows at contact points ``x`` (p,) [m]; see :class:`ContactRows`."""
@@ -183,9 +192,12 @@ class BeamDiscretisation:
         """
         x = np.asarray(x, float)
         n_v, nt = x.shape
-        shape = self.line.evaluate(x.ravel())
-        rows = self._combine(shape.dofs, shape.N).reshape(n_v, nt, self.n)
-        return -np.einsum("vtn,vt->nt", rows, np.broadcast_to(np.asarray(force, float), x.shape))
+        dofs, n_rows = self.line.deflection_rows(x.ravel())
+        force = np.broadcast_to(np.asarray(force, float), x.shape).reshape(-1, 1)
+        # Σ_i N(x_i)ᵀ P_i with the force folded into the line coefficients first: (p, 4) work
+        # before the (p, n) gather instead of after it
+        rows = self._combine(dofs, n_rows * force).reshape(n_v, nt, self.n)
+        return -rows.sum(axis=0).T
 
     def static(self, load):
         """Static generalised displacement K⁻¹ f for a load f (n,) or (n, k)."""
@@ -225,15 +237,20 @@ def modal_discretisation(model, modes: int, damping_ratio: float) -> BeamDiscret
 
     Parameters
     ----------
-    model : rpvuq.models.beams.BeamModel
+    model : rpvuq.models.beams.BeamModel or rpvuq.fe.planar_beam.PlanarBeam
+        The 3D frame model (modes by :func:`rpvuq.fe.modal.modal_analysis_of`) or the same beam
+        as dense planar matrices (modes by :func:`rpvuq.fe.planar_beam.planar_beam_modes`, the
+        fast route for beams of a few dozen elements); both give the same modes to round-off.
     modes : int
         Number of modes kept, ≥ 1 and ≤ the free dofs of the model.
     damping_ratio : float
         Modal damping ratio ζ of every mode, in [0, 1).
     """
-    _check_model(model)
+    planar = isinstance(model, PlanarBeam)
+    if not planar:
+        _check_model(model)
     zeta = _check_ratio(damping_ratio)
-    n_free = model.system.n_free
+    n_free = model.n_free if planar else model.system.n_free
     if (
         isinstance(modes, bool)
         or not isinstance(modes, int | np.integer)
@@ -242,8 +259,17 @@ def modal_discretisation(model, modes: int, damping_ratio: float) -> BeamDiscret
         raise ConfigError(
             f"modes = {modes!r} is not accepted: expected an integer in [1, {n_free}]"
         )
-    basis = modal_analysis_of(model.system, n_modes=int(modes))
-    if model.supports != "free" and np.any(basis.is_rigid):
+    if planar:
+        omega, shapes = planar_beam_modes(model, int(modes))
+        rigid = omega == 0.0
+        zetas = np.full(omega.size, zeta)
+    else:
+        basis = modal_analysis_of(model.system, n_modes=int(modes))
+        rigid = basis.is_rigid
+        omega = np.asarray(basis.omega, float)
+        zetas = np.asarray(modal_damping(basis, zeta), float)
+        shapes = np.asarray(basis.shapes, float)
+    if model.supports != "free" and np.any(rigid):
         # A supported beam has no rigid-body mode: a mode classed as one is an elastic mode below
         # the rigid-body tolerance of the eigensolver, and integrating it as a free rigid body
         # would give wrong numbers silently.
@@ -253,9 +279,6 @@ def modal_discretisation(model, modes: int, damping_ratio: float) -> BeamDiscret
             "has an elastic mode below the rigid-body tolerance of the modal analysis (1 mHz); "
             "accepted: beams whose first natural frequency is above 1 mHz"
         )
-    omega = np.asarray(basis.omega, float)
-    zetas = np.asarray(modal_damping(basis, zeta), float)
-    shapes = np.asarray(basis.shapes, float)
     return BeamDiscretisation(
         method="modal",
         mass=np.eye(omega.size),
@@ -339,10 +362,10 @@ def free_end_crossing_weights(disc, x):
     weights = np.ones_like(x)
     if x.shape[-1] < 2:
         return weights
-    ends = np.asarray(disc.line.coordinates, float)[[0, -1]]
-    free = np.abs(disc.rows(ends).N).max(axis=1) > 0.0  # (2,): left end, right end
+    free = disc.free_ends  # (2,): left end, right end
     if not free.any():
         return weights
+    ends = np.asarray(disc.line.coordinates, float)[[0, -1]]
     on = (x >= ends[0]) & (x <= ends[1])
     left, right = on[:, :-1], on[:, 1:]  # the two samples of every step, (n_v, nt - 1)
     # on-beam fraction of each step that crosses an end (exit: left on; entry: right on)
