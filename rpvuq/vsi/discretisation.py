@@ -110,8 +110,10 @@ class BeamDiscretisation:
     def free_ends(self) -> np.ndarray:
         """Whether the beam's ends (x = first, last node) are free, i.e. the deflection row N
         is not zero there: shape (2,) of bool (computed once)."""
-        ends = np.asarray(self.line.coordinates, float)[[0, -1]]
-        return np.abs(self.rows(ends).N).max(axis=1) > 0.0
+        # at the first and last node the Hermite deflection row is 1 on the node's w dof and 0
+        # elsewhere, so N(end) is the basis row of that dof
+        disp = self.line.displacement_dofs
+        return np.array([np.any(self.basis[disp[0]] != 0.0), np.any(self.basis[disp[-1]] != 0.0)])
 
     def rows(self, x) -> ContactRows:
         """Shape rows at contact points ``x`` (p,) [m]; see :class:`ContactRows`."""
@@ -408,8 +410,9 @@ def beam_under_moving_loads(disc, x, force, time_step, d0, *, method="newmark"):
         Forces [N], compressive (downward) positive.
     time_step : float
         [s].
-    d0 : ndarray, shape (n,)
-        Initial generalised coordinates (zero velocity).
+    d0 : ndarray, shape (n,), or "static"
+        Initial generalised coordinates (zero velocity); ``"static"``: the static deflection
+        ``K⁻¹ f(0)`` under the forces at t = 0.
     method : {"newmark", "hht"}
         Direct integrator for a ``"newmark"`` (FE) discretisation, passed to
         :func:`rpvuq.dynamics.direct.integrate_direct`; a modal discretisation is integrated
@@ -422,6 +425,15 @@ def beam_under_moving_loads(disc, x, force, time_step, d0, *, method="newmark"):
     force = np.broadcast_to(np.asarray(force, float), np.shape(x))
     weights = free_end_crossing_weights(disc, x)
     load = disc.moving_load(x, force * weights)
+    if isinstance(d0, str) and d0 == "static":
+        # the static state under the (true) forces at t = 0: the first load sample when its
+        # weights are 1 (no free-end crossing next to it)
+        first = (
+            load[:, 0]
+            if np.all(weights[:, 0] == 1.0)
+            else disc.moving_load(x[:, :1], force[:, :1])[:, 0]
+        )
+        d0 = disc.static(first)
     nt = load.shape[-1]
     if disc.method == "modal":
         hist = integrate_modal(disc.omega, disc.zeta, load, time_step, q0=d0, qd0=np.zeros_like(d0))

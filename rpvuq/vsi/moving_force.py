@@ -125,8 +125,8 @@ def moving_force_response(
     time = dt * np.arange(int(n_steps) + 1)
     # x_i(t) = position_i + s(t), s as rpvuq.vsi.motion.MotionProfile.displacement
     x = position[:, None] + (v * time + 0.5 * a * time * time)[None, :]
-    d0 = disc.static(disc.moving_load(x[:, :1], force[:, None])[:, 0])
-    d, dd, ddd = beam_under_moving_loads(disc, x, force[:, None], dt, d0, method=method)
+    load = np.broadcast_to(force[:, None], x.shape)
+    d, dd, ddd = beam_under_moving_loads(disc, x, load, dt, "static", method=method)
     return MovingForceResponse(
         time=time,
         position=x,

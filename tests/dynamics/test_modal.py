@@ -401,3 +401,22 @@ def test_property_batch_independence(seed, n_batch, nt):
         for name in ("q", "qd", "qdd"):
             x, y = getattr(batch, name)[pick], getattr(alone, name)
             assert np.max(np.abs(x - y)) <= 1e-14 * (np.max(np.abs(y)) + 1e-300)
+
+
+def test_backends_agree_on_a_large_batch():
+    """Above about a million lane-steps the numba kernel runs its lanes in parallel (below, on
+    the calling thread): both sizes agree with the numpy kernel to 1e-13 relative, and the
+    odd lane count leaves a last group short of lanes."""
+    rng = np.random.default_rng(7)
+    omega = np.r_[0.0, rng.uniform(0.0, 3000.0, 12)]
+    zeta = rng.uniform(0.0, 0.9, 13)
+    force = rng.standard_normal((11, 13, 8_000))  # 143 lanes x 8,000 steps = 1.1e6 lane-steps
+    q0, qd0 = rng.standard_normal((11, 13)), rng.standard_normal((11, 13))
+    for batch in (force, force[:1]):
+        a = integrate_modal(omega, zeta, batch, 2e-4, q0[: len(batch)], qd0[: len(batch)])
+        b = integrate_modal(
+            omega, zeta, batch, 2e-4, q0[: len(batch)], qd0[: len(batch)], backend="numpy"
+        )
+        for name in ("q", "qd", "qdd"):
+            x, y = getattr(a, name), getattr(b, name)
+            assert np.max(np.abs(x - y)) <= 1e-13 * np.max(np.abs(y))
