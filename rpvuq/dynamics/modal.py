@@ -28,10 +28,13 @@ the scaled state), whose cancellation is bounded for ``w ≥ 1``. Both branches 
 1e-15 relative at the switch.
 
 Kernels. The recursion runs along the contiguous time axis of each (sample, mode) lane. With
-numba installed, a compiled kernel runs the lanes in parallel (one pass over memory, close to the
-bandwidth floor). Without it, a pure-numpy blocked form is used: the response inside blocks of
-``L`` steps is a lower-triangular Toeplitz product (one matrix multiplication per block row,
-done by BLAS) plus the free response from the block's initial state, and only the block
+numba installed, a compiled kernel runs four lanes at a time, their states in registers (four
+independent dependency chains per step), groups of lanes in parallel from about a million
+lane-steps (on the calling thread below, where a parallel launch would cost more than the work);
+the coefficients are computed in compiled code too. Each lane is read and written once, in order
+(one pass over memory). Without numba, a pure-numpy blocked form is used: the response inside
+blocks of ``L`` steps is a lower-triangular Toeplitz product (one matrix multiplication per block
+row, done by BLAS) plus the free response from the block's initial state, and only the block
 boundary states are propagated sequentially (``x_{(b+1)L} = A^L x̃_b + …``). Both give the same
 samples to round-off; ``backend`` picks one explicitly (the tests compare them).
 """
@@ -66,7 +69,6 @@ _INVERSE_FACTORIALS = np.array(
     [[1.0 / math.factorial(j + k) for j in range(_SERIES_TERMS)] for k in range(3)]
 )
 _BLOCK = 64  # steps per block in the numpy kernel
-_LANE_GROUP = 8  # lanes interleaved per task in the numba kernel
 _PARALLEL_FROM = 1 << 20  # lane-steps from which the numba kernel runs lanes in parallel
 _CHUNK_ELEMENTS = 2_000_000  # lane-chunk size of the numpy kernel (about 16 MB per buffer)
 
@@ -434,46 +436,72 @@ def _numba_kernel(parallel: bool):
 
         @njit(parallel=parallel, cache=True)
         def kernel(force, coef, damp, stiff, q0, qd0, q, qd, qdd, want_q, want_qd, want_qdd):
-            # lanes run in groups so that independent recursions interleave and hide the
-            # latency of each lane's dependency chain; every lane still reads and writes its
-            # own contiguous row once
+            # Four lanes per task, each lane's state, load sample and coefficients in local
+            # scalars (registers): four independent dependency chains per step, interleaved
+            # by the compiler, with no load or store on a chain. Every lane still reads and
+            # writes its own contiguous rows once, in time order. A last group short of four
+            # lanes repeats its last lane (the same values written to the same row).
             n_lanes, nt = force.shape
             m = coef.shape[1]
-            group = _LANE_GROUP
-            for g in tasks((n_lanes + group - 1) // group):
-                first = g * group
-                size = min(group, n_lanes - first)
-                c = np.empty((10, group))
-                qs = np.empty(group)
-                vs = np.empty(group)
-                fs = np.empty(group)
-                for j in range(size):
-                    mode = (first + j) % m
-                    for r in range(8):
-                        c[r, j] = coef[r, mode]
-                    c[8, j] = damp[mode]
-                    c[9, j] = stiff[mode]
-                    qs[j] = q0[first + j]
-                    vs[j] = qd0[first + j]
-                    fs[j] = force[first + j, 0]
+            top_q, top_qd, top_qdd = q.shape[0] - 1, qd.shape[0] - 1, qdd.shape[0] - 1
+            for g in tasks((n_lanes + 3) // 4):
+                i0 = 4 * g
+                i1 = min(i0 + 1, n_lanes - 1)
+                i2 = min(i0 + 2, n_lanes - 1)
+                i3 = min(i0 + 3, n_lanes - 1)
+                j0, j1, j2, j3 = i0 % m, i1 % m, i2 % m, i3 % m
+                # per lane: a11, a12, b_hold, b_ramp, a21, a22, c_hold, c_ramp, 2ζω, ω²
+                a11_0, a12_0, bh_0, br_0 = coef[0, j0], coef[1, j0], coef[2, j0], coef[3, j0]
+                a21_0, a22_0, ch_0, cr_0 = coef[4, j0], coef[5, j0], coef[6, j0], coef[7, j0]
+                a11_1, a12_1, bh_1, br_1 = coef[0, j1], coef[1, j1], coef[2, j1], coef[3, j1]
+                a21_1, a22_1, ch_1, cr_1 = coef[4, j1], coef[5, j1], coef[6, j1], coef[7, j1]
+                a11_2, a12_2, bh_2, br_2 = coef[0, j2], coef[1, j2], coef[2, j2], coef[3, j2]
+                a21_2, a22_2, ch_2, cr_2 = coef[4, j2], coef[5, j2], coef[6, j2], coef[7, j2]
+                a11_3, a12_3, bh_3, br_3 = coef[0, j3], coef[1, j3], coef[2, j3], coef[3, j3]
+                a21_3, a22_3, ch_3, cr_3 = coef[4, j3], coef[5, j3], coef[6, j3], coef[7, j3]
+                c_0, c_1, c_2, c_3 = damp[j0], damp[j1], damp[j2], damp[j3]
+                k_0, k_1, k_2, k_3 = stiff[j0], stiff[j1], stiff[j2], stiff[j3]
+                f_0, f_1, f_2, f_3 = force[i0], force[i1], force[i2], force[i3]
+                # output rows (row 0 of the (1, 1) placeholder of an output not wanted)
+                oq_0, oq_1 = q[min(i0, top_q)], q[min(i1, top_q)]
+                oq_2, oq_3 = q[min(i2, top_q)], q[min(i3, top_q)]
+                ov_0, ov_1 = qd[min(i0, top_qd)], qd[min(i1, top_qd)]
+                ov_2, ov_3 = qd[min(i2, top_qd)], qd[min(i3, top_qd)]
+                oa_0, oa_1 = qdd[min(i0, top_qdd)], qdd[min(i1, top_qdd)]
+                oa_2, oa_3 = qdd[min(i2, top_qdd)], qdd[min(i3, top_qdd)]
+                x_0, x_1, x_2, x_3 = q0[i0], q0[i1], q0[i2], q0[i3]
+                v_0, v_1, v_2, v_3 = qd0[i0], qd0[i1], qd0[i2], qd0[i3]
+                p_0, p_1, p_2, p_3 = f_0[0], f_1[0], f_2[0], f_3[0]
                 for k in range(nt):
-                    for j in range(size):
-                        lane = first + j
-                        qk = qs[j]
-                        vk = vs[j]
-                        fk = fs[j]
-                        if want_q:
-                            q[lane, k] = qk
-                        if want_qd:
-                            qd[lane, k] = vk
-                        if want_qdd:
-                            qdd[lane, k] = fk - c[8, j] * vk - c[9, j] * qk
-                        if k + 1 < nt:
-                            fn = force[lane, k + 1]
-                            df = fn - fk
-                            qs[j] = (c[2, j] * fk + c[3, j] * df) + (c[0, j] * qk + c[1, j] * vk)
-                            vs[j] = (c[6, j] * fk + c[7, j] * df) + (c[4, j] * qk + c[5, j] * vk)
-                            fs[j] = fn
+                    if want_q:
+                        oq_0[k], oq_1[k], oq_2[k], oq_3[k] = x_0, x_1, x_2, x_3
+                    if want_qd:
+                        ov_0[k], ov_1[k], ov_2[k], ov_3[k] = v_0, v_1, v_2, v_3
+                    if want_qdd:
+                        oa_0[k] = p_0 - c_0 * v_0 - k_0 * x_0
+                        oa_1[k] = p_1 - c_1 * v_1 - k_1 * x_1
+                        oa_2[k] = p_2 - c_2 * v_2 - k_2 * x_2
+                        oa_3[k] = p_3 - c_3 * v_3 - k_3 * x_3
+                    if k + 1 < nt:
+                        n_0, n_1, n_2, n_3 = f_0[k + 1], f_1[k + 1], f_2[k + 1], f_3[k + 1]
+                        d_0, d_1, d_2, d_3 = n_0 - p_0, n_1 - p_1, n_2 - p_2, n_3 - p_3
+                        x_0, v_0 = (
+                            (bh_0 * p_0 + br_0 * d_0) + (a11_0 * x_0 + a12_0 * v_0),
+                            (ch_0 * p_0 + cr_0 * d_0) + (a21_0 * x_0 + a22_0 * v_0),
+                        )
+                        x_1, v_1 = (
+                            (bh_1 * p_1 + br_1 * d_1) + (a11_1 * x_1 + a12_1 * v_1),
+                            (ch_1 * p_1 + cr_1 * d_1) + (a21_1 * x_1 + a22_1 * v_1),
+                        )
+                        x_2, v_2 = (
+                            (bh_2 * p_2 + br_2 * d_2) + (a11_2 * x_2 + a12_2 * v_2),
+                            (ch_2 * p_2 + cr_2 * d_2) + (a21_2 * x_2 + a22_2 * v_2),
+                        )
+                        x_3, v_3 = (
+                            (bh_3 * p_3 + br_3 * d_3) + (a11_3 * x_3 + a12_3 * v_3),
+                            (ch_3 * p_3 + cr_3 * d_3) + (a21_3 * x_3 + a22_3 * v_3),
+                        )
+                        p_0, p_1, p_2, p_3 = n_0, n_1, n_2, n_3
 
         _NUMBA_KERNELS[parallel] = kernel
     return _NUMBA_KERNELS[parallel]
