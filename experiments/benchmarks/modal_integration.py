@@ -16,6 +16,27 @@ Estimate: the memory-traffic floor measured in the same run (the load read once,
 written once: (1 + outputs) × batch × modes × steps × 8 bytes, by a lane-parallel numba copy);
 ``rpvuq/estimate`` is rpvuq's time over that floor.
 
+Fairness. lfilter runs the same exact recursion (the transfer functions of the exact step, from
+the same :func:`rpvuq.dynamics.modal.step_coefficients`), gives the same outputs (q alone, or q,
+q̇ and q̈ with q̈ from the equation of motion, as rpvuq) and agrees with rpvuq to about 1e-11
+(note); it allocates its outputs as rpvuq does. It has no threads: the note gives rpvuq's time
+on one numba thread too, the like-for-like ratio. The floor is measured in the same run, with
+rpvuq's threads, and includes the first touch of freshly allocated outputs (page faults), as
+both integrators pay it.
+
+Profile (2026-12-19, the 2-core VM loaded by other work, load average 4–7; 8 × 100 × 20,000):
+the whole time is the one compiled kernel call (cProfile shows nothing else above 1 %). The
+previous kernel kept each lane's state, load sample and coefficients in small arrays,
+interleaving eight lanes through them, so every step stored and reloaded the state on the
+recursion's dependency chain: 0.16–0.19 s for three outputs and 0.11–0.12 s for q alone against
+a floor of 0.08 and 0.036 s (2–3×). With the state of four lanes in local scalars the chains
+stay in registers: 0.10–0.13 s and 0.06–0.07 s, bitwise the same results. On the loaded machine
+the two-thread call was also held up by whichever thread the OS delayed (single calls up to 5×
+the median): the groups of lanes are now handed out in chunks of 16 (``parallel_chunksize``).
+What bounds the targets: lfilter's own time for q alone is 10–15× the floor (it moves the same
+two arrays), so 10× lfilter there needs rpvuq within about 1.0–1.5× of the floor; with other
+work on both cores rpvuq's kernel runs at 1.3–3.6× the floor measured beside it.
+
 Sizes: 64 × 100 × 20,000 (1 GB per float64 array, about 8 GB in all; the batch is cut where the
 machine has less free memory, and the row says so); quick: 4 × 100 × 5,000. Part of
 ``experiments/benchmarks/run.py`` (``--only modal_integration``).
@@ -25,6 +46,11 @@ import os
 import time
 
 import numpy as np
+
+try:
+    import numba
+except ImportError:  # the numpy backend and a single-threaded floor are used
+    numba = None
 import scipy.signal
 from common import best_of
 
@@ -140,8 +166,6 @@ def run(quick: bool) -> list:
     integrate_modal(omega, zeta, small, dt, q0[:1], qd0[:1], outputs="q", backend=backend)
     lanes = force.reshape(-1, steps)
     if have_numba:
-        import numba
-
         copy_kernel = parallel_copy()
         for k in (1, 3):
             copy_kernel(small.reshape(-1, 200), tuple(np.empty((100, 200)) for _ in range(k)))
@@ -181,6 +205,21 @@ def run(quick: bool) -> list:
         diff = max(rel_diff(getattr(res, n)[:keep], base[n]) for n in names)
         ours = res.q[0, :, : ivp_steps + 1].copy()
         del res
+        one_thread = ""
+        if have_numba and threads > 1:
+            # lfilter runs on one thread: rpvuq on one thread too, for the like-for-like ratio
+            numba.set_num_threads(1)
+            try:
+                t_one, res = best_of(
+                    lambda n=names: integrate_modal(
+                        omega, zeta, force, dt, q0, qd0, outputs=n, backend=backend
+                    ),
+                    repeat,
+                )
+                del res
+            finally:
+                numba.set_num_threads(threads)
+            one_thread = f"; on 1 thr {t_one:.3g} s ({t_base / t_one:.1f}x lfilter)"
         rows.append(
             Row(
                 benchmark=f"modal integration ({outputs})",
@@ -193,7 +232,8 @@ def run(quick: bool) -> list:
                 target=">= 10x lfilter, <= 2x floor",
                 met=t_base / t_ours >= 10.0 and t_ours / t_floor <= 2.0,
                 note=f"{note}integrate_modal {backend} ({threads} thr); "
-                f"{(k + 1) * array_gb / t_ours:.1f} GB/s; max rel. diff to lfilter {diff:.1e}",
+                f"{(k + 1) * array_gb / t_ours:.1f} GB/s, floor {(k + 1) * array_gb / t_floor:.1f}"
+                f" GB/s; max rel. diff to lfilter {diff:.1e}{one_thread}",
             )
         )
     t0 = time.perf_counter()

@@ -70,6 +70,7 @@ _INVERSE_FACTORIALS = np.array(
 )
 _BLOCK = 64  # steps per block in the numpy kernel
 _PARALLEL_FROM = 1 << 20  # lane-steps from which the numba kernel runs lanes in parallel
+_PARALLEL_CHUNK = 16  # groups of four lanes per chunk of the parallel kernel's schedule
 _CHUNK_ELEMENTS = 2_000_000  # lane-chunk size of the numpy kernel (about 16 MB per buffer)
 
 
@@ -569,14 +570,29 @@ def _numba_coefficients(omega, zeta, dt) -> np.ndarray:
 
 def _run_numba(force, coef, damp, stiff, q0, qd0, q, qd, qdd):
     n_batch, m, nt = force.shape
+    # a parallel launch costs tens of microseconds (milliseconds on a loaded machine): small
+    # problems run on the calling thread
+    parallel = n_batch * m * nt >= _PARALLEL_FROM
+    if parallel:
+        from numba import parallel_chunksize
+
+        # groups handed out in chunks (dynamically) rather than one equal share per thread,
+        # so that a thread that the OS holds back (a machine shared with other work) does not
+        # hold up the whole call
+        with parallel_chunksize(_PARALLEL_CHUNK):
+            _run_kernel(_numba_kernel(True), force, coef, damp, stiff, q0, qd0, q, qd, qdd)
+    else:
+        _run_kernel(_numba_kernel(False), force, coef, damp, stiff, q0, qd0, q, qd, qdd)
+
+
+def _run_kernel(kernel, force, coef, damp, stiff, q0, qd0, q, qd, qdd):
+    n_batch, m, nt = force.shape
     dummy = np.empty((1, 1))
 
     def flat(arr):
         return dummy if arr is None else arr.reshape(n_batch * m, nt)
 
-    # a parallel launch costs tens of microseconds (milliseconds on a loaded machine): small
-    # problems run on the calling thread
-    _numba_kernel(n_batch * m * nt >= _PARALLEL_FROM)(
+    kernel(
         force.reshape(n_batch * m, nt),
         coef,
         damp,
