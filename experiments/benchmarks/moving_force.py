@@ -3,9 +3,9 @@
 Both tools solve the same problem -- a constant force ``P`` crossing a simply supported
 Euler–Bernoulli beam at constant speed, followed by free vibration -- and both are judged
 against Fryba's closed-form modal series for the dynamic amplification factor (DAF) of the
-mid-span deflection. Each tool is refined (time step halved, and for OpenSees the mesh doubled)
-until its DAF is within ``--target`` of Fryba's; the cheapest setting that meets the target is
-then timed (best of ``--repeat``) and the time ratio is printed.
+mid-span deflection. Each tool is refined (time step halved; mesh, and for rpvuq modes, grown)
+until its DAF is within the target of Fryba's; the fastest setting that meets the target is
+then timed (best of several runs) and the time ratio is printed.
 
 OpenSeesPy is modelled the usual way: ``elasticBeamColumn`` elements with consistent mass,
 Rayleigh damping at the first two modes, one ``Path`` time series per node carrying the
@@ -14,11 +14,35 @@ element), Newmark average acceleration, and a node recorder written by a single 
 call. It is an optional dependency of this benchmark only (``pip install openseespy``; on
 Debian it needs ``apt-get install libblas3 liblapack3``).
 
-Both times include model building (rpvuq's is the whole ``run_beam_moving_load`` call, of which
-the fixed set-up of milliseconds is most at 1e-3). Estimate: ``FLOPS_PER_MODE_STEP`` (30) flop
-per mode and step (the exact two-state recursion, 16, and the modal force of the moving load,
-about 14) times modes times steps, at the machine's measured DGEMM rate: the arithmetic of the
+rpvuq is refined like OpenSees: over its discretisations ``SETTINGS`` (elements, modes), cheapest
+first, each with its time step halved until the target is met; the fastest that meets it is
+timed. Both times include model building. rpvuq's main row times the kernel API that a user
+calls on arrays: :func:`rpvuq.fe.planar_beam.planar_beam` (the dense planar matrices of the
+frame model of :func:`rpvuq.models.beams.beam_model`, equal to it), its modal discretisation
+(modes by LAPACK) and :func:`rpvuq.vsi.moving_force.moving_force_response` (modal force of the
+moving load, exact two-state recursion): beam data to mid-span history, the path that
+``run_beam_moving_load`` itself takes. A second row times the same run through the case layer,
+``parse_case`` + ``run_beam_moving_load`` (validation of the case and an xarray Dataset of all
+outputs on top), against the same OpenSees time. Estimate: ``FLOPS_PER_MODE_STEP`` (30) flop per
+mode and step (the exact two-state recursion, 16, and the modal force of the moving load, about
+14) times modes times steps, at the machine's measured DGEMM rate: the arithmetic of the
 integration alone, so ``rpvuq/estimate`` is the factor lost to set-up and Python.
+
+Profile (cProfile, 2026-12-19, the 2-core VM at load average 4–8 from other work). Before, one
+case-layer run at alpha 0.25, dt 7 ms, 40 elements, 10 modes took 29 ms: the 3D frame model
+(``beam_model``) 12 ms, 9 of them its assembly through scipy.sparse constructors; its modal
+analysis (shift-invert, Rayleigh–Ritz) 5.5 ms; ``solve_monolithic`` 5.6 ms, of which the numba
+kernel's parallel launch 2.4 ms for 10 lanes × 160 steps and the step coefficients (40 batched
+4 × 4 products) 0.25 ms; the xarray Dataset 2.1 ms; ``parse_case`` 2.5 ms. Changes: the planar
+dense beam (``planar_beam``, 0.05 ms) and LAPACK ``dsygvx`` on the inverted pencil (0.04 ms for
+8 elements); small modal problems on the calling thread and the step coefficients compiled
+(``integrate_modal`` 0.47 → 0.05 ms); the deflection rows alone for the moving load
+(``BeamLine.deflection_rows``, 0.17 → 0.05 ms); the static start from the first load sample.
+After, the kernel API takes 0.4–0.7 ms (8 elements, 6 modes, 161 steps; cProfile of 500
+runs): the planar assembly 25 % (a dozen small numpy calls and the ``BeamLine`` checks), LAPACK
+12 %, the modal force of the moving load 18 %, ``integrate_modal`` 20 % (a fifth of it compiled
+code), the rest argument checks: Python and numpy call overhead on arrays of a few dozen
+entries, not arithmetic, is what remains (``rpvuq/estimate`` 150–850).
 
 Part of ``experiments/benchmarks/run.py``; ``--only moving_force`` runs it alone.
 """
