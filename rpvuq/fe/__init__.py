@@ -1,6 +1,6 @@
 """Finite elements: dof numbering, 3D frame elements, flat shell elements and laminate sections,
 structures, constraints, sparse assembly,
-modal analysis and Hermite shape functions along beam lines."""
+modal analysis, a dense planar beam, and Hermite shape functions along beam lines."""
 
 from rpvuq.fe.assembly import (
     AssembledSystem,
@@ -53,6 +53,7 @@ from rpvuq.fe.modal import (
     rayleigh_ratios,
     rigid_body_vectors,
 )
+from rpvuq.fe.planar_beam import PLANAR_SUPPORTS, PlanarBeam, planar_beam, planar_beam_modes
 from rpvuq.fe.shape import BeamLine, LineShape, hermite, interpolate, spread
 from rpvuq.fe.shell import (
     DEFAULT_DRILLING,
@@ -128,6 +129,11 @@ __all__ = [  # noqa: RUF022 - grouped by topic, sorted within each group
     "rayleigh_damping",
     "rayleigh_ratios",
     "rigid_body_vectors",
+    # dense planar Euler–Bernoulli beam (the fast route for small beams)
+    "PLANAR_SUPPORTS",
+    "PlanarBeam",
+    "planar_beam",
+    "planar_beam_modes",
     # shape functions
     "BeamLine",
     "LineShape",
