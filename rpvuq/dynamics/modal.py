@@ -28,14 +28,18 @@ the scaled state), whose cancellation is bounded for ``w ≥ 1``. Both branches 
 1e-15 relative at the switch.
 
 Kernels. The recursion runs along the contiguous time axis of each (sample, mode) lane. With
-numba installed, a compiled kernel runs the lanes in parallel (one pass over memory, close to the
-bandwidth floor). Without it, a pure-numpy blocked form is used: the response inside blocks of
-``L`` steps is a lower-triangular Toeplitz product (one matrix multiplication per block row,
-done by BLAS) plus the free response from the block's initial state, and only the block
+numba installed, a compiled kernel runs four lanes at a time, their states in registers (four
+independent dependency chains per step), groups of lanes in parallel from about a million
+lane-steps (on the calling thread below, where a parallel launch would cost more than the work);
+the coefficients are computed in compiled code too. Each lane is read and written once, in order
+(one pass over memory). Without numba, a pure-numpy blocked form is used: the response inside
+blocks of ``L`` steps is a lower-triangular Toeplitz product (one matrix multiplication per block
+row, done by BLAS) plus the free response from the block's initial state, and only the block
 boundary states are propagated sequentially (``x_{(b+1)L} = A^L x̃_b + …``). Both give the same
 samples to round-off; ``backend`` picks one explicitly (the tests compare them).
 """
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -59,8 +63,14 @@ BACKENDS = ("auto", "numba", "numpy")
 
 _SERIES_LIMIT = 1.0  # nondimensional step w = ω Δt below which exp(N) is summed as a series
 _SERIES_TERMS = 40  # ‖N‖ ≤ 4 for w < 1, so 4⁴⁰/40! ≈ 1e-24: far below round-off
+_SERIES_POWERS = 64  # powers A^0 … A^63 by doubling (the first _SERIES_TERMS are used)
+#: 1 / (j + k)! for k = 0, 1, 2 (rows) and j < _SERIES_TERMS (columns)
+_INVERSE_FACTORIALS = np.array(
+    [[1.0 / math.factorial(j + k) for j in range(_SERIES_TERMS)] for k in range(3)]
+)
 _BLOCK = 64  # steps per block in the numpy kernel
-_LANE_GROUP = 8  # lanes interleaved per parallel task in the numba kernel
+_PARALLEL_FROM = 1 << 20  # lane-steps from which the numba kernel runs lanes in parallel
+_PARALLEL_CHUNK = 16  # groups of four lanes per chunk of the parallel kernel's schedule
 _CHUNK_ELEMENTS = 2_000_000  # lane-chunk size of the numpy kernel (about 16 MB per buffer)
 
 
@@ -199,19 +209,36 @@ def _check_dt(dt) -> float:
 
 
 def _series_exponential(w: np.ndarray, zeta: np.ndarray) -> np.ndarray:
-    """Top two rows of exp(N) for the scaled 4 × 4 step matrix, by its Taylor series."""
-    n = np.zeros((w.size, 4, 4))
-    n[:, 0, 1] = 1.0
-    n[:, 1, 0] = -(w**2)
-    n[:, 1, 1] = -2.0 * zeta * w
-    n[:, 1, 2] = 1.0
-    n[:, 2, 3] = 1.0
-    total = np.broadcast_to(np.eye(4), n.shape).copy()
-    term = total.copy()
-    for k in range(1, _SERIES_TERMS):
-        term = term @ n / k
-        total += term
-    return total[:, :2, :]
+    """Top two rows of exp(N) for the scaled 4 × 4 step matrix, by its Taylor series.
+
+    N is block upper-triangular, [[A, E], [0, J]] with the oscillator A = [[0, 1], [-w², -2ζw]],
+    E = e₂e₁ᵀ (the held load drives the velocity) and the nilpotent J = e₁e₂ᵀ (the ramp feeds
+    the held load), so the top two rows of exp(N) are [φ₀(A), φ₁(A) e₂, φ₂(A) e₂] with
+    φ_k(A) = Σ_j A^j / (j + k)!. The powers A^j, j < ``_SERIES_TERMS``, are formed by doubling
+    (A^(n..2n-1) = A^(0..n-1) A^n, one batched product per doubling) and the three sums are one
+    contraction with the table of 1 / (j + k)!: a fixed dozen array operations whatever the
+    number of terms, instead of one 4 × 4 product per term.
+    """
+    m = w.size
+    a = np.zeros((m, 2, 2))
+    a[:, 0, 1] = 1.0
+    a[:, 1, 0] = -(w**2)
+    a[:, 1, 1] = -2.0 * zeta * w
+    powers = np.empty((m, _SERIES_POWERS, 2, 2))
+    powers[:, 0] = np.eye(2)
+    powers[:, 1] = a
+    n, top = 2, a @ a  # top = A^n
+    while n < _SERIES_POWERS:
+        powers[:, n : 2 * n] = powers[:, :n] @ top[:, None]
+        n *= 2
+        if n < _SERIES_POWERS:
+            top = top @ top
+    phi = np.einsum("kj,mjab->kmab", _INVERSE_FACTORIALS, powers[:, :_SERIES_TERMS])
+    out = np.empty((m, 2, 4))
+    out[:, :, :2] = phi[0]
+    out[:, :, 2] = phi[1][:, :, 1]
+    out[:, :, 3] = phi[2][:, :, 1]
+    return out
 
 
 def _closed_form_exponential(w: np.ndarray, zeta: np.ndarray) -> np.ndarray:
@@ -251,7 +278,11 @@ def step_coefficients(omega, zeta, dt) -> StepCoefficients:
         The recursion, each coefficient shaped (m,).
     """
     omega, zeta = _check_modes(omega, zeta)
-    dt = _check_dt(dt)
+    return _step_coefficients(omega, zeta, _check_dt(dt))
+
+
+def _step_coefficients(omega, zeta, dt) -> StepCoefficients:
+    """:func:`step_coefficients` on checked arguments (numpy)."""
     w = omega * dt
     e = np.empty((w.size, 2, 4))
     small = w < _SERIES_LIMIT
@@ -360,7 +391,11 @@ def integrate_modal(
         raise ConfigError("backend='numba' needs numba installed; use 'numpy' or 'auto'")
     use_numba = backend == "numba" or (backend == "auto" and numba_available())
 
-    coef = step_coefficients(omega, zeta, dt)
+    # the numba backend computes the coefficients in its compiled code (the same formulas,
+    # per mode: microseconds instead of a dozen numpy calls per branch)
+    coef = (
+        _numba_coefficients(omega, zeta, dt) if use_numba else _step_coefficients(omega, zeta, dt)
+    )
     shape = force.shape
     m, nt = shape[-2], shape[-1]
     n_batch = int(np.prod(shape[:-2], dtype=np.int64))
@@ -388,71 +423,178 @@ def integrate_modal(
 # numba kernel: one pass along each contiguous (sample, mode) lane, lanes in parallel
 
 
-_NUMBA_KERNEL = None
+_NUMBA_KERNELS = {}
 
 
-def _numba_kernel():
-    global _NUMBA_KERNEL
-    if _NUMBA_KERNEL is None:
+def _numba_kernel(parallel: bool):
+    """The compiled kernel, lanes in parallel (``parallel``) or on the calling thread; built
+    once per variant (numba imported here, lazily; the variant is part of the closure, hence of
+    numba's cache key)."""
+    if parallel not in _NUMBA_KERNELS:
         from numba import njit, prange
 
-        @njit(parallel=True, cache=True)
+        tasks = prange if parallel else range
+
+        @njit(parallel=parallel, cache=True)
         def kernel(force, coef, damp, stiff, q0, qd0, q, qd, qdd, want_q, want_qd, want_qdd):
-            # lanes run in groups so that independent recursions interleave and hide the
-            # latency of each lane's dependency chain; every lane still reads and writes its
-            # own contiguous row once
+            # Four lanes per task, each lane's state, load sample and coefficients in local
+            # scalars (registers): four independent dependency chains per step, interleaved
+            # by the compiler, with no load or store on a chain. Every lane still reads and
+            # writes its own contiguous rows once, in time order. A last group short of four
+            # lanes repeats its last lane (the same values written to the same row).
             n_lanes, nt = force.shape
             m = coef.shape[1]
-            group = _LANE_GROUP
-            for g in prange((n_lanes + group - 1) // group):
-                first = g * group
-                size = min(group, n_lanes - first)
-                c = np.empty((10, group))
-                qs = np.empty(group)
-                vs = np.empty(group)
-                fs = np.empty(group)
-                for j in range(size):
-                    mode = (first + j) % m
-                    for r in range(8):
-                        c[r, j] = coef[r, mode]
-                    c[8, j] = damp[mode]
-                    c[9, j] = stiff[mode]
-                    qs[j] = q0[first + j]
-                    vs[j] = qd0[first + j]
-                    fs[j] = force[first + j, 0]
+            top_q, top_qd, top_qdd = q.shape[0] - 1, qd.shape[0] - 1, qdd.shape[0] - 1
+            for g in tasks((n_lanes + 3) // 4):
+                i0 = 4 * g
+                i1 = min(i0 + 1, n_lanes - 1)
+                i2 = min(i0 + 2, n_lanes - 1)
+                i3 = min(i0 + 3, n_lanes - 1)
+                j0, j1, j2, j3 = i0 % m, i1 % m, i2 % m, i3 % m
+                # per lane: a11, a12, b_hold, b_ramp, a21, a22, c_hold, c_ramp, 2ζω, ω²
+                a11_0, a12_0, bh_0, br_0 = coef[0, j0], coef[1, j0], coef[2, j0], coef[3, j0]
+                a21_0, a22_0, ch_0, cr_0 = coef[4, j0], coef[5, j0], coef[6, j0], coef[7, j0]
+                a11_1, a12_1, bh_1, br_1 = coef[0, j1], coef[1, j1], coef[2, j1], coef[3, j1]
+                a21_1, a22_1, ch_1, cr_1 = coef[4, j1], coef[5, j1], coef[6, j1], coef[7, j1]
+                a11_2, a12_2, bh_2, br_2 = coef[0, j2], coef[1, j2], coef[2, j2], coef[3, j2]
+                a21_2, a22_2, ch_2, cr_2 = coef[4, j2], coef[5, j2], coef[6, j2], coef[7, j2]
+                a11_3, a12_3, bh_3, br_3 = coef[0, j3], coef[1, j3], coef[2, j3], coef[3, j3]
+                a21_3, a22_3, ch_3, cr_3 = coef[4, j3], coef[5, j3], coef[6, j3], coef[7, j3]
+                c_0, c_1, c_2, c_3 = damp[j0], damp[j1], damp[j2], damp[j3]
+                k_0, k_1, k_2, k_3 = stiff[j0], stiff[j1], stiff[j2], stiff[j3]
+                f_0, f_1, f_2, f_3 = force[i0], force[i1], force[i2], force[i3]
+                # output rows (row 0 of the (1, 1) placeholder of an output not wanted)
+                oq_0, oq_1 = q[min(i0, top_q)], q[min(i1, top_q)]
+                oq_2, oq_3 = q[min(i2, top_q)], q[min(i3, top_q)]
+                ov_0, ov_1 = qd[min(i0, top_qd)], qd[min(i1, top_qd)]
+                ov_2, ov_3 = qd[min(i2, top_qd)], qd[min(i3, top_qd)]
+                oa_0, oa_1 = qdd[min(i0, top_qdd)], qdd[min(i1, top_qdd)]
+                oa_2, oa_3 = qdd[min(i2, top_qdd)], qdd[min(i3, top_qdd)]
+                x_0, x_1, x_2, x_3 = q0[i0], q0[i1], q0[i2], q0[i3]
+                v_0, v_1, v_2, v_3 = qd0[i0], qd0[i1], qd0[i2], qd0[i3]
+                p_0, p_1, p_2, p_3 = f_0[0], f_1[0], f_2[0], f_3[0]
                 for k in range(nt):
-                    for j in range(size):
-                        lane = first + j
-                        qk = qs[j]
-                        vk = vs[j]
-                        fk = fs[j]
-                        if want_q:
-                            q[lane, k] = qk
-                        if want_qd:
-                            qd[lane, k] = vk
-                        if want_qdd:
-                            qdd[lane, k] = fk - c[8, j] * vk - c[9, j] * qk
-                        if k + 1 < nt:
-                            fn = force[lane, k + 1]
-                            df = fn - fk
-                            qs[j] = (c[2, j] * fk + c[3, j] * df) + (c[0, j] * qk + c[1, j] * vk)
-                            vs[j] = (c[6, j] * fk + c[7, j] * df) + (c[4, j] * qk + c[5, j] * vk)
-                            fs[j] = fn
+                    if want_q:
+                        oq_0[k], oq_1[k], oq_2[k], oq_3[k] = x_0, x_1, x_2, x_3
+                    if want_qd:
+                        ov_0[k], ov_1[k], ov_2[k], ov_3[k] = v_0, v_1, v_2, v_3
+                    if want_qdd:
+                        oa_0[k] = p_0 - c_0 * v_0 - k_0 * x_0
+                        oa_1[k] = p_1 - c_1 * v_1 - k_1 * x_1
+                        oa_2[k] = p_2 - c_2 * v_2 - k_2 * x_2
+                        oa_3[k] = p_3 - c_3 * v_3 - k_3 * x_3
+                    if k + 1 < nt:
+                        n_0, n_1, n_2, n_3 = f_0[k + 1], f_1[k + 1], f_2[k + 1], f_3[k + 1]
+                        d_0, d_1, d_2, d_3 = n_0 - p_0, n_1 - p_1, n_2 - p_2, n_3 - p_3
+                        x_0, v_0 = (
+                            (bh_0 * p_0 + br_0 * d_0) + (a11_0 * x_0 + a12_0 * v_0),
+                            (ch_0 * p_0 + cr_0 * d_0) + (a21_0 * x_0 + a22_0 * v_0),
+                        )
+                        x_1, v_1 = (
+                            (bh_1 * p_1 + br_1 * d_1) + (a11_1 * x_1 + a12_1 * v_1),
+                            (ch_1 * p_1 + cr_1 * d_1) + (a21_1 * x_1 + a22_1 * v_1),
+                        )
+                        x_2, v_2 = (
+                            (bh_2 * p_2 + br_2 * d_2) + (a11_2 * x_2 + a12_2 * v_2),
+                            (ch_2 * p_2 + cr_2 * d_2) + (a21_2 * x_2 + a22_2 * v_2),
+                        )
+                        x_3, v_3 = (
+                            (bh_3 * p_3 + br_3 * d_3) + (a11_3 * x_3 + a12_3 * v_3),
+                            (ch_3 * p_3 + cr_3 * d_3) + (a21_3 * x_3 + a22_3 * v_3),
+                        )
+                        p_0, p_1, p_2, p_3 = n_0, n_1, n_2, n_3
 
-        _NUMBA_KERNEL = kernel
-    return _NUMBA_KERNEL
+        _NUMBA_KERNELS[parallel] = kernel
+    return _NUMBA_KERNELS[parallel]
+
+
+_NUMBA_COEFFICIENTS = None
+
+
+def _numba_coefficients(omega, zeta, dt) -> np.ndarray:
+    """Rows ``(a11, a12, b_hold, b_ramp, a21, a22, c_hold, c_ramp)``, shape (8, m), of
+    :func:`step_coefficients`, compiled: the Taylor series of exp(N) term by term for w < 1,
+    the closed form otherwise (the formulas of the module docstring; equal to the numpy
+    coefficients to round-off)."""
+    global _NUMBA_COEFFICIENTS
+    if _NUMBA_COEFFICIENTS is None:
+        from numba import njit
+
+        @njit(cache=True)
+        def coefficients(omega, zeta, dt):
+            m = omega.size
+            out = np.empty((8, m))
+            e = np.empty((2, 4))
+            for i in range(m):
+                w = omega[i] * dt
+                z = zeta[i]
+                if w < _SERIES_LIMIT:
+                    n = np.zeros((4, 4))
+                    n[0, 1] = 1.0
+                    n[1, 0] = -(w * w)
+                    n[1, 1] = -2.0 * z * w
+                    n[1, 2] = 1.0
+                    n[2, 3] = 1.0
+                    total = np.eye(4)
+                    term = np.eye(4)
+                    for k in range(1, _SERIES_TERMS):
+                        term = (term @ n) / k
+                        total += term
+                    e[:, :] = total[:2, :]
+                else:
+                    wd = w * np.sqrt(1.0 - z * z)
+                    decay = np.exp(-z * w)
+                    cos = np.cos(wd)
+                    sinc = np.sin(wd) / wd if wd != 0.0 else 1.0
+                    a00 = decay * (cos + z * w * sinc)
+                    a01 = decay * sinc
+                    a10 = -(w * w) * decay * sinc
+                    a11 = decay * (cos - z * w * sinc)
+                    p1_0 = (-2.0 * z * w * a01 - (a11 - 1.0)) / (w * w)
+                    p2_0 = (-2.0 * z * w * p1_0 - (a01 - 1.0)) / (w * w)
+                    e[0, 0], e[0, 1], e[0, 2], e[0, 3] = a00, a01, p1_0, p2_0
+                    e[1, 0], e[1, 1], e[1, 2], e[1, 3] = a10, a11, a01, p1_0
+                out[0, i] = e[0, 0]
+                out[1, i] = dt * e[0, 1]
+                out[2, i] = dt * dt * e[0, 2]
+                out[3, i] = dt * dt * e[0, 3]
+                out[4, i] = e[1, 0] / dt
+                out[5, i] = e[1, 1]
+                out[6, i] = dt * e[1, 2]
+                out[7, i] = dt * e[1, 3]
+            return out
+
+        _NUMBA_COEFFICIENTS = coefficients
+    return _NUMBA_COEFFICIENTS(omega, zeta, float(dt))
 
 
 def _run_numba(force, coef, damp, stiff, q0, qd0, q, qd, qdd):
+    n_batch, m, nt = force.shape
+    # a parallel launch costs tens of microseconds (milliseconds on a loaded machine): small
+    # problems run on the calling thread
+    parallel = n_batch * m * nt >= _PARALLEL_FROM
+    if parallel:
+        from numba import parallel_chunksize
+
+        # groups handed out in chunks (dynamically) rather than one equal share per thread,
+        # so that a thread that the OS holds back (a machine shared with other work) does not
+        # hold up the whole call
+        with parallel_chunksize(_PARALLEL_CHUNK):
+            _run_kernel(_numba_kernel(True), force, coef, damp, stiff, q0, qd0, q, qd, qdd)
+    else:
+        _run_kernel(_numba_kernel(False), force, coef, damp, stiff, q0, qd0, q, qd, qdd)
+
+
+def _run_kernel(kernel, force, coef, damp, stiff, q0, qd0, q, qd, qdd):
     n_batch, m, nt = force.shape
     dummy = np.empty((1, 1))
 
     def flat(arr):
         return dummy if arr is None else arr.reshape(n_batch * m, nt)
 
-    _numba_kernel()(
+    kernel(
         force.reshape(n_batch * m, nt),
-        coef.as_array(),
+        coef,
         damp,
         stiff,
         q0.reshape(-1),
