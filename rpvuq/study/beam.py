@@ -35,14 +35,16 @@ monolithic coupling), ``time_step``, ``duration`` [s] and ``n_steps`` (the case'
 ``modes`` (modal only).
 """
 
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
 import numpy as np
-import xarray as xr
 
 from rpvuq.config import BeamMovingLoadCase
 from rpvuq.errors import ConfigError, RpvuqError
 from rpvuq.fe.modal import modal_analysis_of
 from rpvuq.fe.planar_beam import planar_beam
-from rpvuq.io import modes_dataset
 from rpvuq.models.beams import beam_model
 from rpvuq.study.registry import register_study
 from rpvuq.vsi.contact import contact_response
@@ -53,6 +55,9 @@ from rpvuq.vsi.motion import MotionProfile
 from rpvuq.vsi.moving_force import moving_force_response
 from rpvuq.vsi.profile import UnevennessProfile
 from rpvuq.vsi.vehicles import MovingForce, MovingMass, SprungMass, VehicleSet
+
+if TYPE_CHECKING:  # xarray and io are imported where a Dataset is built, not to check a case
+    import xarray as xr
 
 __all__ = ["beam_modes", "problem_of_case", "run_beam_moving_load", "vehicles_of_case"]
 
@@ -261,6 +266,8 @@ def _dataset(case, vehicles, resp) -> xr.Dataset:
     }
     if solver.method == "modal":
         attrs["modes"] = int(solver.modes)
+    import xarray as xr
+
     return xr.Dataset(data, coords=coords, attrs=attrs)
 
 
@@ -297,6 +304,8 @@ def beam_modes(case: BeamMovingLoadCase, n_modes: int | None = None) -> xr.Datas
     )
     basis = modal_analysis_of(model.system, n_modes=n)
     exact = np.asarray(model.analytic_frequencies_hz(n), dtype=float)
+    from rpvuq.io import modes_dataset
+
     ds = modes_dataset(basis, node_coordinates=model.structure.nodes)
     ds["analytic_frequency_hz"] = (
         "mode",
