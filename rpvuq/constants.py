@@ -21,6 +21,9 @@ __all__ = [  # noqa: RUF022 (grouped)
     "DEFAULT_MASS_RATIO",
     "MASS_RATIO_RANGE",
     "SCENARIOS",
+    "DEFAULT_UPSTOP_CLEARANCE",
+    "UPSTOP_CLEARANCE_RANGE",
+    "UPSTOP_PRELOAD_RANGE",
 ]
 
 #: Standard gravity [m/s²] (the value g of every "in g" figure).
@@ -80,3 +83,13 @@ DEFAULT_MASS_RATIO = 1.0e6
 #: 26 % at 1e2 on the toy bodies); above 1e7 the slow large-mass modes of the bundled
 #: RPV+shuttle fall below the modal analysis' rigid-body bound.
 MASS_RATIO_RANGE = (1.0e3, 1.0e7)
+#: Accepted up-stop clearance [m] (:class:`rpvuq.vsi.scenarios.UpstopLaw`): from touching (0) to
+#: 10 mm, beyond which an up-stop no longer guides the shuttle.
+UPSTOP_CLEARANCE_RANGE = (0.0, 1.0e-2)
+#: Default up-stop clearance [m]: 0.5 mm, more than the largest narrowing of the top-to-bottom
+#: rail gap of the bundled rail profiles (0.21 mm), so that the up-stops never squeeze the
+#: wheels on them and catch the shuttle only when it lifts off its running rails.
+DEFAULT_UPSTOP_CLEARANCE = 5.0e-4
+#: Accepted up-stop preload [N] of a spring-loaded up-stop: up to 1e5 N, some 25 times the
+#: weight of the bundled RPV+shuttle.
+UPSTOP_PRELOAD_RANGE = (0.0, 1.0e5)

@@ -251,8 +251,7 @@ class _IqnIls:
 
 def _iterate_window(problem, state, j0, j1, guess, tol, max_iterations, omega, accelerator):
     """Iterate one window [j0, j1] to convergence; returns (results, residuals, factors, ok)."""
-    veh = problem.vehicle
-    static = veh.static_load[:, None]
+    static = problem.static_load(slice(j0, j1 + 1))
     load = guess
     residuals, factors = [], []
     previous = None
@@ -334,7 +333,8 @@ def solve_monolithic(problem: LaunchProblem, *, method: str = "exact") -> Launch
         q_v0, q_l0 = _static_modal_state(problem, rigid=False)
         if problem.vehicle.unilateral:
             raise ConfigError(
-                "method = 'newmark' is not accepted for the unilateral scenario: use 'exact'"
+                "method = 'newmark' is not accepted with compression-only contacts (the "
+                "unilateral scenario, or up-stops under an up-stop law): use 'exact'"
             )
         f, qdd_v, launcher = _newmark(problem, q_v0, q_l0)
         act = np.ones(f.shape, bool)

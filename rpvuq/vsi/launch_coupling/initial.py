@@ -42,7 +42,7 @@ def initial_state(problem: LaunchProblem, rigid: bool = False) -> StepState:
         p, px = problem.psi[:, 0], problem.psi_x[:, 0]
         r = r + p @ q_l
         rd = rd + problem.v[0] * (px @ q_l)
-    f, e, alpha = _contact(problem.vehicle, y_v, r, rd)
+    f, e, alpha = _contact(problem.vehicle, y_v, r, rd, fs=problem.static_trial[:, 0])
     return StepState(y_v, q_l, np.zeros_like(q_l), f, e, alpha)
 
 
@@ -57,7 +57,7 @@ def _static_modal_state(problem: LaunchProblem, rigid: bool):
     """
     veh = problem.vehicle
     phi, h = veh.wheel_shapes, veh.wheel_residual
-    k, n, fs = veh.stiffness, veh.normal, veh.static_trial
+    k, n, fs = veh.stiffness, veh.normal, problem.static_trial[:, 0]
     alpha_s = veh.static_active.astype(float)
     R0 = problem.R[:, 0]
     coupled = not rigid and problem.launcher is not None
@@ -89,7 +89,7 @@ def _static_modal_state(problem: LaunchProblem, rigid: bool):
             break
         u = phi @ q_v + h @ e
         trial = fs + n * k * (R0 + psi0 @ q_l - u)
-        new = (trial > 0.0).astype(float)
+        new = np.where(veh.compression_only, trial > 0.0, True).astype(float)
         if np.array_equal(new, alpha):
             break
         alpha = new
@@ -106,12 +106,14 @@ def _solve_static(matrix, rhs):
     return out
 
 
-def _contact(veh: VehicleModal, y_v, r, rd, alpha=None):
+def _contact(veh: VehicleModal, y_v, r, rd, alpha=None, fs=None):
     """Contact forces f, weights e and state α at one sample from the vehicle state and the rail
-    motion (r, ṙ) at the wheels (``u_W = Φ_W q + H_W (e − c_c Φ_W q̇)``)."""
+    motion (r, ṙ) at the wheels (``u_W = Φ_W q + H_W (e − c_c Φ_W q̇)``); ``fs`` the static
+    trial forces at that sample (default ``veh.static_trial``)."""
     m = veh.n_modes
     phi, k, c, n = veh.wheel_shapes, veh.stiffness, veh.dashpot, veh.normal
-    fs, alpha_s = veh.static_trial, veh.static_active.astype(float)
+    fs = veh.static_trial if fs is None else fs
+    alpha_s = veh.static_active.astype(float)
     h = veh.wheel_residual
     ud = phi @ y_v[m:]
     uq = phi @ y_v[:m] - h @ (c * ud)  # u_W = Φ_W q + H_W (e − c_c Φ_W q̇)
@@ -125,7 +127,7 @@ def _contact(veh: VehicleModal, y_v, r, rd, alpha=None):
         trial = fs + n * (k * (r - u) + c * (rd - ud))
         if not veh.unilateral:
             break
-        new = (trial > 0.0).astype(float)
+        new = np.where(veh.compression_only, trial > 0.0, True).astype(float)
         if np.array_equal(new, alpha):
             break
         alpha = new
@@ -139,7 +141,7 @@ def _large_mass_initial(problem: LaunchProblem, rigid: bool) -> StepState:
     solved with the rail acceleration then (``a R'`` and the launcher's response)."""
     veh = problem.vehicle
     coupled = not rigid and problem.launcher is not None
-    n, fs, s_mat = veh.normal, veh.static_trial, veh.static_stiffness
+    n, fs, s_mat = veh.normal, problem.static_trial[:, 0], veh.static_stiffness
     R0, v0, a0 = problem.R[:, 0], problem.v[0], problem.a[0]
     rdd_rigid = a0 * problem.R_x[:, 0] + v0 * v0 * problem.R_xx[:, 0]
     r0, rd0 = R0.copy(), v0 * problem.R_x[:, 0]
@@ -156,6 +158,6 @@ def _large_mass_initial(problem: LaunchProblem, rigid: bool) -> StepState:
         t = (p @ p.T) * n[None, :]
     q_v, qd_v = veh.initial_map @ r0, veh.initial_map @ rd0
     z0 = -veh.damping @ qd_v - veh.omega**2 * q_v
-    f, e, _ = _large_mass_contact(veh, veh.wheel_shapes.T, z0, c, t)
+    f, e, _ = _large_mass_contact(veh, veh.wheel_shapes.T, z0, c, t, fs)
     y_v = np.concatenate([q_v, qd_v])
     return StepState(y_v, q_l, np.zeros_like(q_l), f, e, np.ones(n.size), e.copy())

@@ -98,6 +98,21 @@ class VehicleModal:
     static_stiffness : ndarray, shape (n_w, n_w) or None
         ``S = M_L Φ_W Ω² P``: the wheel forces ``n ∘ (S r)`` of that quasi-static state in the
         modal model (the condensed stiffness of the vehicle at its wheels; large_mass only).
+    compression_only : ndarray of bool, shape (n_w,)
+        Wheels whose contact can only push (lift-off and re-contact): every wheel of the
+        ``unilateral`` scenario and the up-stop wheels under an up-stop law; the others are
+        bilateral springs (all False with ``large_mass``).
+    offset : ndarray, shape (n_w,)
+        The contact force at zero closure [N] of a compression-only wheel, ``P − k c`` (preload
+        ``P``, clearance ``c``; :class:`rpvuq.vsi.scenarios.UpstopLaw`): its law is
+        ``f = max(0, offset + k δ)``; 0 for the others. It is in ``static_trial``.
+    inertia_trial : ndarray, shape (n_w,)
+        The static wheel loads per unit longitudinal acceleration [N/(m/s²)] with the static
+        contact state: the load transfer of the d'Alembert load ``−M r_x a`` reacted at the
+        thrust point (rear wheels gain, front wheels lose).
+    static_acceleration : float
+        The constant acceleration [m/s²] whose d'Alembert load is in ``static_trial``
+        (``vehicle_modal(acceleration=...)``).
     """
 
     scenario: ContactScenario
@@ -127,6 +142,20 @@ class VehicleModal:
     large_mode: np.ndarray | None = None
     initial_map: np.ndarray | None = None
     static_stiffness: np.ndarray | None = None
+    compression_only: np.ndarray | None = None
+    offset: np.ndarray | None = None
+    inertia_trial: np.ndarray | None = None
+    static_acceleration: float = 0.0
+
+    def __post_init__(self):
+        n_w = self.normal.size
+        if self.compression_only is None:
+            object.__setattr__(
+                self, "compression_only", np.full(n_w, bool(self.scenario.unilateral))
+            )
+        for name in ("offset", "inertia_trial"):
+            if getattr(self, name) is None:
+                object.__setattr__(self, name, np.zeros(n_w))
 
     @property
     def n_modes(self) -> int:
@@ -144,14 +173,15 @@ class VehicleModal:
 
     @property
     def unilateral(self) -> bool:
-        return self.scenario.unilateral
+        """Whether any contact is compression-only (the contact state is then solved for)."""
+        return bool(np.any(self.compression_only))
 
 
-def _body_load(system, acceleration):
+def _body_load(system, acceleration, gravity=GRAVITY):
     """The static body load of gravity and the d'Alembert load of a longitudinal acceleration
     ``a``, ``−M (g r_z + a r_x)`` (full dof vector; the thrust point's held ux reacts it)."""
     rigid = np.zeros(system.n_dof)
-    rigid[UZ::DOFS_PER_NODE] = GRAVITY
+    rigid[UZ::DOFS_PER_NODE] = gravity
     rigid[UX::DOFS_PER_NODE] = float(acceleration)
     return -(system.mass @ rigid)
 

@@ -86,7 +86,7 @@ def _newmark(problem: LaunchProblem, q_v0, q_l0):
         base_dot = k * v * R_x + c * (a * R_x + v * v * R_xx)
         base_eff = k_eff @ R + v * (c_eff @ R_x) + b_d @ base_dot
         force = np.concatenate(
-            [phi.T @ base + lam_phi @ base_dot, -p.T @ (n * veh.static_trial + base_eff)]
+            [phi.T @ base + lam_phi @ base_dot, -p.T @ (n * problem.static_trial[:, j] + base_eff)]
         )
         return mm, cm, km, force
 
@@ -117,7 +117,7 @@ def _newmark(problem: LaunchProblem, q_v0, q_l0):
     e_dot = k[:, None] * rd + c[:, None] * rdd
     u = phi @ q_v + h @ (e - c[:, None] * (phi @ qd_v))
     reaction = w_d @ qd_v - b_d @ e_dot
-    f = veh.static_trial[:, None] + n[:, None] * (
+    f = problem.static_trial + n[:, None] * (
         k[:, None] * (r - u) + c[:, None] * (rd - phi @ qd_v) - reaction
     )
     return f, qdd_v, launcher

@@ -23,6 +23,11 @@ moving wheel (chain rule, ``Ṅ = v N_x``):
 (the design of record; the printed source repeats Y_tt in the last term.) ``r̈`` is the support
 acceleration of the large-mass view (:mod:`rpvuq.vsi.launch_coupling.large_mass`); the spring
 formulation (:mod:`rpvuq.vsi.launch_coupling.vehicle`) needs only ``r`` and ``ṙ``.
+
+Static trial forces on the grid: ``static_trial[:, j] = f_s* + f_a (a_j − a_s)`` with
+``inertia=True`` (the quasi-static load transfer of the launch acceleration,
+:mod:`rpvuq.vsi.launch_coupling.vehicle`), ``f_s*`` at every sample otherwise; the solvers read
+the static loads there.
 """
 
 from dataclasses import dataclass, field
@@ -84,6 +89,10 @@ class LaunchProblem:
         Rail unevenness at the wheels [m], slope [-], curvature [1/m].
     psi, psi_x, psi_xx : ndarray, shape (n_w, nt, m_L) or None
         Launcher mode shapes along the rails at the wheels and their x-derivatives.
+    static_trial : ndarray, shape (n_w, nt)
+        The static trial forces at each sample [N] (module docstring).
+    inertia : bool
+        Whether ``static_trial`` follows the launch acceleration.
     """
 
     vehicle: VehicleModal
@@ -100,10 +109,23 @@ class LaunchProblem:
     psi: np.ndarray | None = None
     psi_x: np.ndarray | None = None
     psi_xx: np.ndarray | None = None
+    static_trial: np.ndarray | None = None
+    inertia: bool = False
+
+    def __post_init__(self):
+        if self.static_trial is None:
+            trial = np.repeat(self.vehicle.static_trial[:, None], self.time.size, axis=1)
+            object.__setattr__(self, "static_trial", trial)
 
     @property
     def nt(self) -> int:
         return self.time.size
+
+    def static_load(self, samples: slice | None = None) -> np.ndarray:
+        """The (quasi-)static wheel loads [N] over ``samples`` (default all), (n_w, w): the static
+        trial forces at the statically active wheels, 0 at the others."""
+        trial = self.static_trial if samples is None else self.static_trial[:, samples]
+        return np.where(self.vehicle.static_active[:, None], trial, 0.0)
 
     def vehicle_maps(self):
         """(P, Q) of the vehicle's FOH input maps for the diagonal vehicle (cached)."""
@@ -206,6 +228,7 @@ def launch_problem(
     *,
     time_step: float,
     n_steps: int,
+    inertia: bool = False,
 ) -> LaunchProblem:
     """Sample motion, rail unevenness and launcher shape rows on the grid ``k time_step``.
 
@@ -224,7 +247,13 @@ def launch_problem(
         [s], > 0.
     n_steps : int
         >= 1.
+    inertia : bool
+        Whether the wheel loads carry the quasi-static load transfer of the motion's
+        acceleration ``a(t)`` (beyond the ``vehicle``'s static acceleration; module docstring).
+        Default False: the static loads of ``vehicle`` at every sample.
     """
+    if not isinstance(inertia, bool | np.bool_):
+        raise ConfigError(f"inertia = {inertia!r} is not accepted: expected True or False")
     dt = float(time_step)
     if not (np.isfinite(dt) and dt > 0):
         raise ConfigError(f"time_step = {time_step!r} is not accepted: expected > 0 s")
@@ -251,7 +280,28 @@ def launch_problem(
             psi[i] = np.einsum("tk,tkm->tm", shape.N, rows)
             psi_x[i] = np.einsum("tk,tkm->tm", shape.N_x, rows)
             psi_xx[i] = np.einsum("tk,tkm->tm", shape.N_xx, rows)
-    return LaunchProblem(vehicle, launcher, dt, time, s, v, a, x, R, R_x, R_xx, psi, psi_x, psi_xx)
+    trial = None
+    if inertia:
+        extra = a - vehicle.static_acceleration
+        trial = vehicle.static_trial[:, None] + vehicle.inertia_trial[:, None] * extra[None, :]
+    return LaunchProblem(
+        vehicle,
+        launcher,
+        dt,
+        time,
+        s,
+        v,
+        a,
+        x,
+        R,
+        R_x,
+        R_xx,
+        psi,
+        psi_x,
+        psi_xx,
+        trial,
+        bool(inertia),
+    )
 
 
 @dataclass(frozen=True, eq=False)

@@ -242,7 +242,8 @@ def _step_solve(problem: LaunchProblem, state: StepState, j0: int, j1: int, rail
         else:
             s_l = k * rail[0][:, i] + c * rail[1][:, i]
             t_l = zeros
-        f_new, e_new, alpha = _contact_step(veh, iface, alpha, s_l, t_l, s_v, sd_v)
+        fs = problem.static_trial[:, j]
+        f_new, e_new, alpha = _contact_step(veh, iface, alpha, s_l, t_l, s_v, sd_v, fs)
         y_v = av + iface.gr_phi @ e_new
         if coupled:
             u_l = -(psi[:, j].T @ (n * f_new))
@@ -269,10 +270,12 @@ def _launcher_contact_rows(problem: LaunchProblem, cl, j: int, aq, aqd):
     return s_l, t_l
 
 
-def _contact_step(veh: VehicleModal, iface: _SpringInterface, alpha, s_l, t_l, s_v, sd_v):
+def _contact_step(veh: VehicleModal, iface: _SpringInterface, alpha, s_l, t_l, s_v, sd_v, fs):
     """The new contact forces ``f'``, weights ``e'`` and contact state of one step (module
-    docstring): one solve for bilateral contacts, an active-set iteration for unilateral ones."""
-    n, fs = veh.normal, veh.static_trial
+    docstring; ``fs`` the static trial forces at the new time): one solve for bilateral
+    contacts, an active-set iteration over the compression-only wheels otherwise."""
+    n = veh.normal
+    only = veh.compression_only
     alpha_s = veh.static_active.astype(float)
     n_w = fs.size
     t_v, td_v = iface.t_v, iface.td_v
@@ -298,11 +301,11 @@ def _contact_step(veh: VehicleModal, iface: _SpringInterface, alpha, s_l, t_l, s
             break
         trial = fs + n * (s_l + t_l @ f_new - sd_v - td_v @ e_new)
         if settle:  # cycling: only release wheels in tension until none is left
-            if not np.any(f_new < 0.0):
+            if not np.any(only & (f_new < 0.0)):
                 break
-            new_alpha = alpha * (f_new >= 0.0)
+            new_alpha = alpha * ~(only & (f_new < 0.0))
         else:
-            new_alpha = (trial > 0.0).astype(float)
+            new_alpha = np.where(only, trial > 0.0, True).astype(float)
             if np.array_equal(new_alpha, alpha):
                 break
         sweeps += 1
@@ -315,18 +318,20 @@ def _contact_step(veh: VehicleModal, iface: _SpringInterface, alpha, s_l, t_l, s
 # large-mass contact
 
 
-def _large_mass_contact(veh: VehicleModal, z_map, z0, c, t):
+def _large_mass_contact(veh: VehicleModal, z_map, z0, c, t, fs=None):
     """Contact forces of the large-mass vehicle at one sample, solved implicitly.
 
     The vehicle's modal accelerations are affine in its modal-force weights, ``q̈ = Z e + z0``
     (``Z (m, n_w)``), and the rail acceleration at the wheels affine in the wheel loads,
     ``r̈ = c − T f`` (the launcher's response; ``T = 0`` for rigid rails). With ``e = m_L r̈``
     and ``f = f_s + n ∘ m_L (r̈ − Φ_W q̈)``: ``(I + E T) f = f_s − n m_L Φ_W z0 + E c`` with
-    ``E = diag(n m_L) (I − Φ_W Z diag(m_L))``. Returns (f, e, r̈).
+    ``E = diag(n m_L) (I − Φ_W Z diag(m_L))`` (``f_s``: ``fs``, default ``veh.static_trial``).
+    Returns (f, e, r̈).
     """
     m_l, n, phi = veh.large_mass, veh.normal, veh.wheel_shapes
+    fs = veh.static_trial if fs is None else fs
     big = (n * m_l)[:, None] * (np.eye(m_l.size) - phi @ (z_map * m_l[None, :]))
-    rhs = veh.static_trial - n * m_l * (phi @ z0) + big @ c
+    rhs = fs - n * m_l * (phi @ z0) + big @ c
     f = np.linalg.solve(np.eye(m_l.size) + big @ t, rhs)
     rdd = c - t @ f
     return f, m_l * rdd, rdd
@@ -356,7 +361,7 @@ def _step_solve_large_mass(problem: LaunchProblem, state: StepState, j0: int, j1
         z0 = -d_v * av[m_v:] - w2_v * av[:m_v]
         aq, aqd = _launcher_predictor(cl, q_l, qd_l, -(problem.psi[:, j - 1].T @ (n * f_k)))
         c, t = _large_mass_rail_rows(problem, launcher_step, j, aq, aqd, rdd_rigid[:, j])
-        f_new, e_new, _ = _large_mass_contact(veh, z_map, z0, c, t)
+        f_new, e_new, _ = _large_mass_contact(veh, z_map, z0, c, t, problem.static_trial[:, j])
         y_v = av + gr_phi @ e_new
         u_l = -(problem.psi[:, j].T @ (n * f_new))
         q_l, qd_l = aq + cl.b_ramp * u_l, aqd + cl.c_ramp * u_l

@@ -259,7 +259,7 @@ def _check_blow_up(problem: LaunchProblem, f, f_rigid):
     """Raise if the dynamic wheel load of ``f`` (n_w, nt) exceeds :data:`BLOW_UP_WEIGHTS` times
     the vehicle's weight or the dynamic wheel load ``f_rigid`` on rigid rails."""
     veh = problem.vehicle
-    static = veh.static_load[:, None]
+    static = problem.static_load()
     rigid_dynamic = float(np.max(np.abs(f_rigid - static), initial=0.0))
     limit = BLOW_UP_WEIGHTS * max(veh.mass * GRAVITY, rigid_dynamic)
     dynamic = float(np.max(np.abs(f - static), initial=0.0))

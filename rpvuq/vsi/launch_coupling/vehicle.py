@@ -68,6 +68,26 @@ with ``α_w ∈ {0, 1}`` the current and ``α_s,w`` the static contact state (bi
 ``e = k_c r + c_c ṙ``). The contact state is found per time step by an active-set iteration
 (trial forces with the current set, switch, repeat until the set repeats; a penalty method whose
 penalty is the physical contact stiffness).
+
+Compression-only wheels in general (``VehicleModal.compression_only``): every wheel of
+``unilateral`` and, under an up-stop law (:class:`rpvuq.vsi.scenarios.UpstopLaw`), the
+scenario's up-stop wheels; the others stay bilateral (``α ≡ 1``). A compression-only wheel's law
+is ``f = max(0, o + k δ)`` with the offset ``o = P − k_u c`` (preload, clearance; 0 for the
+zero-clearance unilateral wheels) and the up-stop's own stiffness ``k_u`` in its basis spring.
+The offset is a constant force ``n o`` on the wheel dof while it is in contact: the static FE
+solve carries it at the statically active wheels and ``f_s* = −n k u_s + o``; with ``f_s*`` in
+place of ``−n k u_s`` every formula above holds unchanged (the dynamic part is linear about the
+static state, and a wheel switches where its trial force crosses zero).
+
+Quasi-static load transfer of a time-varying launch acceleration: ``inertia_trial`` holds the
+static wheel loads per unit acceleration, ``f_a = −n k u_a`` with ``K u_a = −M r_x`` (full FE
+model, the static contact state, the thrust point's held ux reacting it). A launch problem built
+with ``inertia=True`` (:func:`rpvuq.vsi.launch_coupling.launch_problem`) puts
+``f_s*(t) = f_s* + f_a (a(t) − a_s)`` in place of ``f_s*`` at every sample (``a_s`` the
+acceleration already in the static state): the static state follows the acceleration, so the
+wheel loads, the launcher's moving loads and the contact states carry the transfer, and the
+accelerations exclude it (the inertia of the quasi-static motion, ``−M u_a ä``, is the initial
+transient's part, not the rails').
 """
 
 import numpy as np
@@ -78,6 +98,7 @@ from rpvuq.constants import CONTACT_METHODS
 from rpvuq.errors import ConfigError, ConvergenceError
 from rpvuq.fe.assembly import assemble
 from rpvuq.fe.dofs import UZ
+from rpvuq.fe.structure import GROUND
 from rpvuq.models.body import SENSORS, BodyModel
 from rpvuq.vsi.launch_coupling.large_mass import large_mass_vehicle
 from rpvuq.vsi.launch_coupling.modal import (
@@ -86,7 +107,7 @@ from rpvuq.vsi.launch_coupling.modal import (
     VehicleModal,
     _body_load,
 )
-from rpvuq.vsi.scenarios import scenario
+from rpvuq.vsi.scenarios import UpstopLaw, is_upstop, scenario
 
 __all__ = ["CONTACT_METHODS", "vehicle_modal"]
 
@@ -103,6 +124,7 @@ def vehicle_modal(
     method: str = "springs",
     mass_ratio: float | None = None,
     acceleration: float = 0.0,
+    upstop: UpstopLaw | None = None,
 ) -> VehicleModal:
     """Modal model of the vehicle on its contacts (module docstring).
 
@@ -136,7 +158,11 @@ def vehicle_modal(
         gravity, joins gravity in the static state (static wheel loads and contact state), so
         that the load transfer from the front to the rear wheels is in every wheel load. Only
         for a constant ``a`` (the constant-acceleration profile from t = 0): a time-varying
-        part would be a further modal load, not modelled.
+        part is the quasi-static transfer of ``launch_problem(..., inertia=True)``.
+    upstop : UpstopLaw, optional
+        springs only: the law of the scenario's up-stop wheels (clearance, preload, stiffness;
+        :func:`rpvuq.vsi.scenarios.upstop_law`): they become compression-only contacts whatever
+        the scenario. None (default): they follow the scenario.
 
     Returns
     -------
@@ -157,6 +183,11 @@ def vehicle_modal(
                 f"contact stiffness = {stiffness!r} is not accepted with method = 'large_mass' "
                 "(a rigid contact): leave it out"
             )
+        if upstop is not None:
+            raise ConfigError(
+                f"upstop = {upstop!r} is not accepted with method = 'large_mass' (a rigid "
+                "bilateral contact): leave it out or use method = 'springs'"
+            )
         return large_mass_vehicle(
             body, contact, dashpot, n_modes, max_frequency_hz, sensors, mass_ratio, acceleration
         )
@@ -165,13 +196,17 @@ def vehicle_modal(
             f"contact mass_ratio = {mass_ratio!r} is not accepted with method = 'springs': "
             "it is a parameter of method = 'large_mass'"
         )
+    if upstop is not None and not isinstance(upstop, UpstopLaw):
+        raise ConfigError(
+            f"upstop = {upstop!r} is not accepted: expected None or an UpstopLaw (upstop_law)"
+        )
     return _spring_vehicle(
-        body, contact, stiffness, dashpot, n_modes, max_frequency_hz, sensors, acceleration
+        body, contact, stiffness, dashpot, n_modes, max_frequency_hz, sensors, acceleration, upstop
     )
 
 
 def _spring_vehicle(
-    body, contact, stiffness, dashpot, n_modes, max_frequency_hz, sensors, acceleration
+    body, contact, stiffness, dashpot, n_modes, max_frequency_hz, sensors, acceleration, upstop
 ) -> VehicleModal:
     """The vehicle on contact springs ``k_c`` and dashpots ``c_c`` (module docstring); the
     arguments are those of :func:`vehicle_modal`."""
@@ -187,9 +222,13 @@ def _spring_vehicle(
         raise ConfigError(f"{body.name}: has no wheels {missing} (scenario {sc.name!r})")
     if n_modes is None and max_frequency_hz is None:
         n_modes, max_frequency_hz = 60, 500.0
-    basis = body.modes(
-        body.on_rails(sc.wheels, stiffness=k), n_modes=n_modes, max_frequency_hz=max_frequency_hz
-    )
+    up = np.array([upstop is not None and is_upstop(w) for w in sc.wheels], bool)
+    k_u = k if upstop is None or upstop.stiffness is None else float(upstop.stiffness)
+    k_w = np.where(up, k_u, k)
+    compression_only = up | sc.unilateral
+    offset = np.where(up, 0.0 if upstop is None else upstop.offset(k_u), 0.0)
+    structure = _on_springs(body, sc.wheels, k_w)
+    basis = body.modes(structure, n_modes=n_modes, max_frequency_hz=max_frequency_hz)
     chosen = [body.wheel(w) for w in sc.wheels]
     dofs = np.array([w.dof for w in chosen])
     phi_w = np.array(basis.shapes[dofs])
@@ -200,11 +239,10 @@ def _spring_vehicle(
     a_x = float(acceleration)
     if not np.isfinite(a_x):
         raise ConfigError(f"acceleration = {acceleration!r} is not accepted: expected a number")
-    trial, active = _static_state(body, sc.wheels, k, sc.unilateral, a_x)
-    n_w = len(chosen)
+    trial, active, inertia = _static_state(body, sc.wheels, k_w, compression_only, offset, a_x)
     sensor_shapes = np.array(basis.shapes[sensor_dofs])
     residual, wheel_residual = _residual_flexibility(
-        body.on_rails(sc.wheels, stiffness=k), dofs, sensor_dofs, sensor_shapes, phi_w, omega
+        structure, dofs, sensor_dofs, sensor_shapes, phi_w, omega
     )
     return VehicleModal(
         scenario=sc,
@@ -221,39 +259,63 @@ def _spring_vehicle(
         relative_damping=np.where(omega > 0, 2.0 * zeta / np.where(omega > 0, omega, 1.0), 0.0),
         sensors=tuple(sensors),
         normal=np.array([w.normal for w in chosen]),
-        stiffness=np.full(n_w, k),
-        dashpot=np.full(n_w, c),
+        stiffness=k_w,
+        dashpot=np.full(dofs.size, c),
         static_trial=trial,
         static_active=active,
         wheel_x=np.array([w.x for w in chosen]),
         rails=tuple(w.rail for w in chosen),
         mass=body.total_mass(),
+        compression_only=compression_only,
+        offset=offset,
+        inertia_trial=inertia,
+        static_acceleration=a_x,
     )
 
 
-def _static_state(body, wheels, stiffness, unilateral, acceleration=0.0):
-    """Static wheel dof displacements under gravity (and the longitudinal inertia of
-    ``acceleration``) on rigid, even rails (full FE model)."""
+def _on_springs(body, wheels, stiffness):
+    """The vehicle on a contact spring per wheel (``stiffness`` (n_w,) [N/m]) to rigid rails."""
+    if stiffness.size == 0 or np.all(stiffness == stiffness[0]):
+        return body.on_rails(wheels, stiffness=float(stiffness[0]) if stiffness.size else None)
+    chosen = [body.wheel(w) for w in wheels]
+    nodes = np.array([w.node for w in chosen])
+    dirs = np.array([w.direction for w in chosen])
+    return body.restrained().with_springs(nodes, np.full(nodes.size, GROUND), dirs, stiffness)
+
+
+def _static_state(body, wheels, stiffness, compression_only, offset, acceleration=0.0):
+    """Static contact forces under gravity (and the longitudinal inertia of ``acceleration``)
+    on rigid, even rails (full FE model), with the contact state of the compression-only
+    wheels; and the static wheel loads per unit acceleration with that state.
+
+    Returns
+    -------
+    trial : ndarray, shape (n_w,)
+        ``f_s* = −n k u_s + o`` [N] (negative: a compression-only wheel clear of its rail).
+    active : ndarray of bool, shape (n_w,)
+    inertia : ndarray, shape (n_w,)
+        ``−n k u_a`` at the active wheels [N/(m/s²)], 0 at the others.
+    """
     active = np.ones(len(wheels), bool)
     chosen = [body.wheel(w) for w in wheels]
     dofs = np.array([w.dof for w in chosen])
     normal = np.array([w.normal for w in chosen])
     for _ in range(_MAX_ACTIVE_SET):
-        names = [w for w, on in zip(wheels, active, strict=True) if on]
-        system = assemble(body.on_rails(names, stiffness=stiffness))
+        on = np.flatnonzero(active)
+        system = assemble(_on_springs(body, [wheels[i] for i in on], stiffness[on]))
         k_r, m_r, _ = system.reduced()
         force = _body_load(system, acceleration)
+        force[dofs[on]] += normal[on] * offset[on]  # the offsets act while in contact
+        unit = _body_load(system, 1.0, gravity=0.0)
         t = system.transform
         lu = spla.splu(sp.csc_matrix(k_r + _STATIC_SHIFT * m_r))
-        u = t @ lu.solve(t.T @ force)
-        trial = -normal * stiffness * u[dofs]
-        if not unilateral:
-            return trial, active
-        new = trial > 0.0
+        u = t @ lu.solve(t.T @ np.stack([force, unit], 1))
+        trial = -normal * stiffness * u[dofs, 0] + offset
+        new = np.where(compression_only, trial > 0.0, True)
         if np.array_equal(new, active):
-            return trial, active
+            return trial, active, np.where(active, -normal * stiffness * u[dofs, 1], 0.0)
         active = new
-    raise ConvergenceError("static contact state of the unilateral scenario did not settle")
+    raise ConvergenceError("static contact state of the compression-only wheels did not settle")
 
 
 def _residual_flexibility(structure, wheel_dofs, sensor_dofs, sensor_shapes, phi_w, omega):

@@ -48,7 +48,7 @@ def step_vehicle(problem: LaunchProblem, state: StepState, j0: int, j1: int, rai
     veh = problem.vehicle
     m = veh.n_modes
     if veh.large:
-        return _large_mass_window(problem, state, rail)
+        return _large_mass_window(problem, state, j0, j1, rail)
     if veh.unilateral or not veh.diagonal:
         out = _step_solve(problem, state, j0, j1, rail=rail)
         q, qd = out["y_v"][:m], out["y_v"][m:]
@@ -67,12 +67,13 @@ def step_vehicle(problem: LaunchProblem, state: StepState, j0: int, j1: int, rai
     e_dot = np.zeros_like(e)
     e_dot[:, 1:] = (3.0 * e_ext[:, 2:] - 4.0 * e_ext[:, 1:-1] + e_ext[:, :-2]) / (2.0 * problem.dt)
     reaction = w_d @ qd - b_d @ e_dot
-    f = veh.static_trial[:, None] + n * (k * (r - u) + c * (rd - phi @ qd) - reaction)
+    fs = problem.static_trial[:, j0 : j1 + 1]
+    f = fs + n * (k * (r - u) + c * (rd - phi @ qd) - reaction)
     f[:, 0] = state.f
     return f, e, np.ones(f.shape, bool), q, qd, _vehicle_end(state, q, qd, f, e, e_ext[:, -2])
 
 
-def _large_mass_window(problem: LaunchProblem, state: StepState, rail):
+def _large_mass_window(problem: LaunchProblem, state: StepState, j0: int, j1: int, rail):
     """The large-mass vehicle on a prescribed rail (r, ṙ, r̈ over the window): modal force
     ``Φ_Wᵀ e`` with ``e = m_L r̈`` (FOH), wheel loads ``f = f_s + n ∘ m_L (r̈ − Φ_W q̈)``."""
     veh = problem.vehicle
@@ -82,7 +83,7 @@ def _large_mass_window(problem: LaunchProblem, state: StepState, rail):
     increments = hold @ e[:, :-1] + ramp @ e[:, 1:]
     q, qd = problem.stepper("vehicle").recursion(increments, state.y_v[:m], state.y_v[m:])
     qdd = veh.wheel_shapes.T @ e - veh.damping @ qd - (veh.omega**2)[:, None] * q
-    f = veh.static_trial[:, None] + (veh.normal * veh.large_mass)[:, None] * (
+    f = problem.static_trial[:, j0 : j1 + 1] + (veh.normal * veh.large_mass)[:, None] * (
         rail[2] - veh.wheel_shapes @ qdd
     )
     f[:, 0] = state.f
