@@ -42,9 +42,12 @@ from rpvuq.constants import (
     BUNDLED_MODELS,
     CONTACT_METHODS,
     DEFAULT_MASS_RATIO,
+    DEFAULT_UPSTOP_CLEARANCE,
     LAUNCHER_LENGTH,
     MASS_RATIO_RANGE,
     SCENARIOS,
+    UPSTOP_CLEARANCE_RANGE,
+    UPSTOP_PRELOAD_RANGE,
     WHEELS,
 )
 from rpvuq.errors import ConfigError
@@ -131,9 +134,10 @@ class LaunchMotionSpec:
     inertia_load : bool
         Include the d'Alembert load ``−M r_x a`` of the launch acceleration (reacted at the
         thrust point below the centre of gravity: load transfer from the front to the rear
-        wheels) in the static state, hence in every wheel load, the launcher's moving loads and
-        the unilateral contact state; default false. constant_acceleration only (a constant
-        from t = 0).
+        wheels) in every wheel load, the launcher's moving loads and the contact states;
+        default false. constant_acceleration: in the static state (a is constant from t = 0);
+        thrust: quasi-statically, following a(t) (the static state follows the acceleration;
+        the accelerations exclude it, the initial transient source has the dynamic response).
     """
 
     profile: str
@@ -165,6 +169,20 @@ class LaunchContactSpec:
     mass_ratio : float or None
         large_mass: the large mass per carrying wheel over the vehicle's mass, in [1e3, 1e7];
         default 1e6 (errors about 1/mass_ratio). None with ``springs``.
+    upstop_clearance : float or None
+        springs: the up-stop wheels' clearance [m], in [0, 0.01]: an up-stop (a roller under
+        the bottom rail's head) touches only once the shuttle has lifted that far, and then
+        pushes only (:class:`rpvuq.vsi.scenarios.UpstopLaw`), in every scenario that carries
+        up-stop wheels. Default 0.5 mm (0 with a preload): more than the largest narrowing of
+        the top-to-bottom rail gap of the bundled rails (0.21 mm), so the up-stops do not
+        squeeze the wheels there. None with ``large_mass`` (its up-stops are rigid, bilateral).
+    upstop_preload : float or None
+        springs: preload of a spring-loaded up-stop [N], in [0, 1e5], default 0; it is pressed
+        against its rail with this force in the unloaded geometry (no clearance then: a
+        clearance and a preload together are refused).
+    upstop_stiffness : float or None
+        springs: the up-stop's contact stiffness [N/m], in [1e4, 1e10]; default: ``stiffness``
+        (a rigid roller on steel); a spring-loaded up-stop's spring rate.
     """
 
     scenario: str | tuple[str, ...]
@@ -172,6 +190,9 @@ class LaunchContactSpec:
     damping: float | None
     method: str = "springs"
     mass_ratio: float | None = None
+    upstop_clearance: float | None = None
+    upstop_preload: float | None = None
+    upstop_stiffness: float | None = None
 
 
 @dataclass(frozen=True)
@@ -280,9 +301,15 @@ _LAUNCH_CONTACT_RULES = {
     "stiffness": (Real(1e4, 1e10, unit="N/m"), 5.0e7),
     "damping": (Real(0.0, 1e8, unit="N s/m"), 0.0),
     "mass_ratio": (Real(*LAUNCH_MASS_RATIO_RANGE), LAUNCH_DEFAULT_MASS_RATIO),
+    "upstop_clearance": (Real(*UPSTOP_CLEARANCE_RANGE, unit="m"), None),
+    "upstop_preload": (Real(*UPSTOP_PRELOAD_RANGE, unit="N"), 0.0),
+    "upstop_stiffness": (Real(1e4, 1e10, unit="N/m"), None),
 }
 #: The [contact] keys each method uses (besides scenario and method).
-_LAUNCH_CONTACT_KEYS = {"springs": ("stiffness", "damping"), "large_mass": ("mass_ratio",)}
+_LAUNCH_CONTACT_KEYS = {
+    "springs": ("stiffness", "damping", "upstop_clearance", "upstop_preload", "upstop_stiffness"),
+    "large_mass": ("mass_ratio",),
+}
 _LAUNCH_ITERATIVE_KEYS = ("tolerance", "max_iterations", "relaxation", "accelerator", "window")
 _BUNDLED_BODIES = BUNDLED_MODELS
 
@@ -338,6 +365,8 @@ def _read_launch_contact(data: Any) -> LaunchContactSpec:
                     "remove it"
                 )
             values[name] = None
+    if method == "springs":
+        _resolve_upstop(values)
     if method == "large_mass" and scenario == "unilateral":
         raise ConfigError(
             "contact.method = 'large_mass' is not accepted with contact.scenario = "
@@ -345,6 +374,22 @@ def _read_launch_contact(data: Any) -> LaunchContactSpec:
             "bilateral contact)"
         )
     return LaunchContactSpec(scenario=scenario, **values)
+
+
+def _resolve_upstop(values):
+    """The up-stop defaults: clearance 0.5 mm without a preload, 0 with one; stiffness that of
+    the other wheels. A clearance together with a preload is refused."""
+    clearance, preload = values["upstop_clearance"], values["upstop_preload"]
+    if clearance is not None and clearance > 0.0 and preload > 0.0:
+        raise ConfigError(
+            f"contact.upstop_clearance = {clearance:g} with contact.upstop_preload = "
+            f"{preload:g} is not accepted: a spring-loaded up-stop is pressed against its rail "
+            "(clearance 0), a rigid one has a clearance and no preload; expected one of them 0"
+        )
+    if clearance is None:
+        values["upstop_clearance"] = 0.0 if preload > 0.0 else DEFAULT_UPSTOP_CLEARANCE
+    if values["upstop_stiffness"] is None:
+        values["upstop_stiffness"] = values["stiffness"]
 
 
 _RAIL_KIND_KEYS = {
@@ -431,11 +476,13 @@ class LaunchCase(Case):
                    "rigid"
         [motion]   profile = "constant_acceleration" | "thrust"; exit_velocity in [1, 200] [m/s]
                    = 40; run_length in (0, 16 - wheel span] [m] = 16 - wheel span;
-                   inertia_load = false (constant_acceleration only)
+                   inertia_load = false
         [contact]  scenario = "running_only" | "running_and_upstop" | "all_wheels" |
                    "unilateral" | [wheel names]; method = "springs" | "large_mass";
-                   springs: stiffness in [1e4, 1e10] [N/m] = 5e7, damping in [0, 1e8] [N s/m] = 0;
-                   large_mass (not unilateral): mass_ratio in [1e3, 1e7] = 1e6
+                   springs: stiffness in [1e4, 1e10] [N/m] = 5e7, damping in [0, 1e8] [N s/m] = 0,
+                   upstop_clearance in [0, 0.01] [m] = 5e-4 (0 with a preload),
+                   upstop_preload in [0, 1e5] [N] = 0, upstop_stiffness in [1e4, 1e10] [N/m] =
+                   stiffness; large_mass (not unilateral): mass_ratio in [1e3, 1e7] = 1e6
         [rails]    kind = "measured" (file = bundled) | "random" (psd = "fra" | "german" |
                    "iso8608", psd_class, seed = 0) | "smooth" | "sine" (amplitude = 1e-3 m,
                    wavelength = 1.3 m, mirror = false)
@@ -496,12 +543,6 @@ class LaunchCase(Case):
         motion = LaunchMotionSpec(
             **read_table(data.get("motion", {}), "motion", _LAUNCH_MOTION_RULES)
         )
-        if motion.inertia_load and motion.profile != "constant_acceleration":
-            raise ConfigError(
-                "motion.inertia_load = true is not accepted with motion.profile = "
-                f"{motion.profile!r}: expected 'constant_acceleration' (a time-varying "
-                "inertia load is not modelled)"
-            )
         contact = _read_launch_contact(data.get("contact"))
         sources = read_sources(data.get("sources"), base_dir, info)
         analysis = read_analysis(data.get("analysis"), base_dir, info)

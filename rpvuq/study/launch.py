@@ -27,11 +27,19 @@ vehicle as well as its vibration). The static state under gravity is not part of
 
 Longitudinal inertia: during the run ``a ≈ 55.6 m/s²`` (40 m/s over 14.4 m) acts on the vehicle,
 reacted at the thrust point below the centre of gravity, which moves load from the front to the
-rear running wheels. With ``motion.inertia_load = true`` (constant_acceleration only; a is then
-constant from t = 0) the d'Alembert load ``−M r_x a`` joins gravity in the static state, so the
-static and total wheel loads, the launcher's moving loads and the unilateral contact state carry
-it; the accelerations it causes are static (none). By default (false) ``wheel_load`` and the
-contact states exclude that load transfer.
+rear running wheels. With ``motion.inertia_load = true`` the d'Alembert load ``−M r_x a`` moves
+the static state: for ``constant_acceleration`` (a constant from t = 0) it joins gravity in the
+static state; for ``thrust`` the static state follows a(t) quasi-statically
+(``launch_problem(..., inertia=True)``: static loads plus the transfer per unit acceleration times
+a(t)). Either way the wheel loads, the launcher's moving loads and the contact states carry it;
+the accelerations it causes are not part of the VSI sources (its dynamic response to the thrust
+and pin break is the initial transient's). By default (false) ``wheel_load`` and the contact
+states exclude that load transfer.
+
+Up-stops (``contact.upstop_clearance``, ``upstop_preload``, ``upstop_stiffness``; springs only):
+in every scenario that carries up-stop wheels they are compression-only contacts that touch
+after a lift of the clearance (default 0.5 mm) or are pressed on with a preload
+(:class:`rpvuq.vsi.scenarios.UpstopLaw`); the large-mass contact keeps them rigid and bilateral.
 With ``sources.track_unevenness = false`` the rails are smooth; with
 ``sources.launcher_feedback = false`` the launcher is rigid.
 
@@ -89,6 +97,7 @@ from rpvuq.study.launch_clock import launch_clock
 from rpvuq.study.launch_setup import VSI_SOURCES, LaunchSetup, prepare_sources
 from rpvuq.study.registry import register_study
 from rpvuq.vsi import launch_coupling as lc
+from rpvuq.vsi.scenarios import upstop_law
 
 __all__ = [
     "launch_bodies",
@@ -332,8 +341,10 @@ def launch_problem_of_case(case, scenario=None, *, bodies=None):
     vehicle_body, launcher_body = launch_bodies(case) if bodies is None else bodies
     solver = case.solver
     motion, duration = launch_motion(case, vehicle_body)
-    # the launch acceleration's d'Alembert load (constant_acceleration only, checked by config)
-    inertia = float(motion.a) if case.motion.inertia_load else 0.0
+    # the launch acceleration's d'Alembert load: in the static state for a constant
+    # acceleration, quasi-static along a(t) for the thrust-driven run (launch_problem's inertia)
+    load = case.motion.inertia_load
+    inertia = float(motion.a) if load and case.motion.profile == "constant_acceleration" else 0.0
     with case_keys(_VEHICLE_KEYS):
         veh = lc.vehicle_modal(
             vehicle_body,
@@ -355,7 +366,13 @@ def launch_problem_of_case(case, scenario=None, *, bodies=None):
     n_steps = max(1, math.floor(duration / solver.time_step + 1e-9))
     with case_keys(_SOLVER_KEYS):
         problem = lc.launch_problem(
-            veh, lau, motion, launch_rails(case), time_step=solver.time_step, n_steps=n_steps
+            veh,
+            lau,
+            motion,
+            launch_rails(case),
+            time_step=solver.time_step,
+            n_steps=n_steps,
+            inertia=load,
         )
     _check_accuracy(case, problem)
     return problem, duration
@@ -366,7 +383,13 @@ def rebuild_problem(setup, rails):
     p = setup.problem
     with case_keys(_SOLVER_KEYS):
         return lc.launch_problem(
-            p.vehicle, p.launcher, setup.motion, rails, time_step=p.dt, n_steps=p.nt - 1
+            p.vehicle,
+            p.launcher,
+            setup.motion,
+            rails,
+            time_step=p.dt,
+            n_steps=p.nt - 1,
+            inertia=p.inertia,
         )
 
 
@@ -410,7 +433,8 @@ def _contact_arguments(case):
     c = case.contact
     if c.method == "large_mass":
         return {"method": "large_mass", "mass_ratio": c.mass_ratio}
-    return {"method": "springs", "stiffness": c.stiffness, "dashpot": c.damping}
+    upstop = upstop_law(c.upstop_clearance or 0.0, c.upstop_preload or 0.0, c.upstop_stiffness)
+    return {"method": "springs", "stiffness": c.stiffness, "dashpot": c.damping, "upstop": upstop}
 
 
 def solve_launch_problem(case, problem):

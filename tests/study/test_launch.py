@@ -284,25 +284,67 @@ def test_run_length_past_the_launcher_end_is_refused():
 
 def test_inertia_load_case_key_reaches_the_static_state():
     """motion.inertia_load = true passes a = v²/(2 run) to the vehicle's static state (the
-    kernel called directly, to round-off) and is refused with the thrust profile."""
+    kernel called directly, to round-off)."""
     ds = launch.run_launch(_case(motion={"inertia_load": True}))
     assert ds.attrs["inertia_load"] == 1
     veh = lc.vehicle_modal(
         toy_vehicle(), "running_only", stiffness=2e7, n_modes=10, acceleration=40.0**2 / 28.0
     )
     np.testing.assert_allclose(_run(ds)["static_wheel_load"].values, veh.static_load, rtol=1e-12)
-    with pytest.raises(ConfigError, match="inertia_load"):
-        _case(motion={"inertia_load": True, "profile": "thrust"})
+
+
+def test_thrust_run_moves_wheel_load_with_its_acceleration():
+    """motion.inertia_load = true on the thrust-driven run: on smooth rails and a rigid launcher
+    every wheel load is its static load plus the transfer per unit acceleration (the kernel's
+    ``inertia_trial``) times the run's a(t), to 1e-9 of the largest transfer; the static loads
+    are those at rest (the pin holds the shuttle at a = 0)."""
+    case = _case(
+        motion={"profile": "thrust", "inertia_load": True},
+        sources={"launcher_feedback": False},
+        rails={"kind": "smooth"},
+    )
+    ds = _run(launch.run_launch(case))
+    veh = lc.vehicle_modal(toy_vehicle(), "running_only", stiffness=2e7, n_modes=10)
+    np.testing.assert_allclose(ds["static_wheel_load"].values, veh.static_load, rtol=1e-12)
+    a = ds["a"].values
+    assert a.max() > 20.0
+    transfer = veh.inertia_trial[:, None] * a[None, :]
+    got = ds["wheel_load"].values - ds["static_wheel_load"].values[:, None]
+    assert np.max(np.abs(got - transfer)) < 1e-9 * np.max(np.abs(transfer))
+
+
+def test_upstop_keys_reach_the_vehicle_model():
+    """[contact] upstop_preload and upstop_stiffness give the kernel's up-stop law (the static
+    loads of the vehicle model called directly, to round-off); by default the up-stops of
+    running_and_upstop hang clear (0.5 mm) and carry nothing at rest. A preloaded up-stop
+    carries its preload less k_u times the vehicle's settling under its weight."""
+    from rpvuq.vsi.scenarios import upstop_law
+
+    contact = {"stiffness": 2e7, "upstop_preload": 300.0, "upstop_stiffness": 1e6}
+    ds = _run(launch.run_launch(_case(contact=contact), scenario="running_and_upstop"))
+    law = upstop_law(preload=300.0, stiffness=1e6)
+    veh = lc.vehicle_modal(
+        toy_vehicle(), "running_and_upstop", stiffness=2e7, n_modes=10, upstop=law
+    )
+    np.testing.assert_allclose(ds["static_wheel_load"].values, veh.static_load, rtol=1e-12)
+    up = np.array(["_bottom_" in w for w in ds["wheel"].values])
+    # the preload, less the up-stop spring's relief as the vehicle settles under its weight
+    assert np.all(
+        (ds["static_wheel_load"].values[up] > 150.0) & (ds["static_wheel_load"].values[up] < 300.0)
+    )
+    default = _run(launch.run_launch(_case(), scenario="running_and_upstop"))
+    assert np.all(default["static_wheel_load"].values[up] == 0.0)
 
 
 def test_dataset_scenario_is_the_scenario_run_and_upstop_amplification_is_nan():
     """The ``scenario`` attribute names the scenario actually run (run_launch's override), and
-    the wheel-load amplification is NaN for the bilateral up-stops' negative static loads."""
+    the wheel-load amplification is NaN for the up-stops, which carry nothing at rest (they hang
+    clear of their rails by the default clearance)."""
     case = _case(contact={"stiffness": 2e7, "scenario": ["port_top_front", "port_top_rear"]})
     ds = _run(launch.run_launch(case, scenario="running_and_upstop"))
     assert ds.attrs["scenario"] == "running_and_upstop"
     static = ds["static_wheel_load"].values
-    assert np.any(static < 0)
+    assert np.sum(static == 0.0) == 4
     amp = ds["wheel_load_amplification"].values
     assert np.all(np.isnan(amp[static <= 0])) and np.all(np.isfinite(amp[static > 0]))
 
