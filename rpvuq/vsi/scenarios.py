@@ -4,7 +4,8 @@ The source study could not tell which of the 12 shuttle wheels actually carry lo
 launch, so it ran several contact scenarios and took the peak response as the maximum over them.
 A :class:`ContactScenario` names a set of carrying wheels and whether their contacts are
 bilateral (linear springs that also pull: a wheel pair with enough installation preload) or
-unilateral (compression only, with lift-off and re-contact):
+unilateral (compression only, with lift-off and re-contact); the up-stop wheels among them can
+be given their own law (below):
 
 ======================  ==========================================================  ==========
 name                    carrying wheels                                              contact
