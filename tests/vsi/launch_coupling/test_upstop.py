@@ -8,6 +8,8 @@ the monolithic solve.
 
 import numpy as np
 import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 from scipy.integrate import solve_ivp
 
 from rpvuq.errors import ConfigError
@@ -290,3 +292,25 @@ def test_iterative_matches_monolithic_with_upstops_that_engage(
     assert np.max(np.abs(it.wheel_load - mono.wheel_load)) / dyn < 3e-3
     with pytest.raises(ConfigError, match="compression-only"):
         lc.solve_monolithic(prob, method="newmark")
+
+
+@settings(
+    max_examples=4, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture]
+)
+@given(
+    clearance=st.floats(0.0, 3e-4),
+    preload=st.sampled_from([0.0, 300.0]),
+    amplitude=st.floats(2e-4, 2e-3),
+)
+def test_upstops_push_only_and_only_when_closed(
+    clearance, preload, amplitude, bodies, problem, sine
+):
+    """Whatever the clearance, preload and unevenness: an up-stop's load is never negative, an
+    open one carries nothing, a closed one carries at least 0 (compression-only law)."""
+    law = upstop_law(clearance=0.0 if preload else clearance, preload=preload)
+    veh = lc.vehicle_modal(bodies[0], "running_and_upstop", stiffness=2e7, n_modes=8, upstop=law)
+    res = lc.solve_iterative(problem(veh, None, sine(amplitude, 2.0), dt=2e-3))
+    up = np.array([is_upstop(w) for w in veh.wheels])
+    assert np.all(res.wheel_load[up] >= 0.0)
+    assert np.all(res.wheel_load[up][~res.contact_active[up]] == 0.0)
+    assert res.contact_active[~up].all()  # the running wheels stay bilateral
