@@ -15,7 +15,9 @@ Each module documents what it implements:
   deflecting rails, the problem on a time grid and the result of a solve;
 - :mod:`~rpvuq.vsi.launch_coupling.modal`: the two modal models and the launcher's;
 - :mod:`~rpvuq.vsi.launch_coupling.vehicle`: the vehicle on contact springs and dashpots (its
-  three refinements of the truncated modal model, unilateral contacts);
+  three refinements of the truncated modal model, compression-only contacts: the unilateral
+  scenario and up-stops with a clearance or a preload; the quasi-static load transfer of the
+  launch acceleration);
 - :mod:`~rpvuq.vsi.launch_coupling.large_mass`: the rigid contact by the large-mass method;
 - :mod:`~rpvuq.vsi.launch_coupling.foh`: the exact first-order-hold modal stepping;
 - :mod:`~rpvuq.vsi.launch_coupling.initial`: the static state at t = 0;
@@ -57,6 +59,7 @@ from rpvuq.vsi.launch_coupling.timestep import (
 )
 from rpvuq.vsi.launch_coupling.vehicle import CONTACT_METHODS, vehicle_modal
 from rpvuq.vsi.launch_coupling.windows import step_vehicle
+from rpvuq.vsi.scenarios import UpstopLaw, upstop_law
 
 __all__ = [  # noqa: RUF022 - grouped by concept, not sorted
     # the modal models
@@ -66,6 +69,8 @@ __all__ = [  # noqa: RUF022 - grouped by concept, not sorted
     "MASS_RATIO_RANGE",
     "VehicleModal",
     "LauncherModal",
+    "UpstopLaw",
+    "upstop_law",
     "vehicle_modal",
     "launcher_modal",
     # the problem on a time grid and the result of a solve
