@@ -173,16 +173,17 @@ class LaunchContactSpec:
         springs: the up-stop wheels' clearance [m], in [0, 0.01]: an up-stop (a roller under
         the bottom rail's head) touches only once the shuttle has lifted that far, and then
         pushes only (:class:`rpvuq.vsi.scenarios.UpstopLaw`), in every scenario that carries
-        up-stop wheels. Default 0.5 mm (0 with a preload): more than the largest narrowing of
-        the top-to-bottom rail gap of the bundled rails (0.21 mm), so the up-stops do not
-        squeeze the wheels there. None with ``large_mass`` (its up-stops are rigid, bilateral).
+        up-stop wheels. None (not given): 0.5 mm without a preload, 0 with one
+        (:meth:`upstop`): more than the largest narrowing of the top-to-bottom rail gap of the
+        bundled rails (0.21 mm), so the up-stops do not squeeze the wheels there. None with
+        ``large_mass`` (its up-stops are rigid, bilateral).
     upstop_preload : float or None
         springs: preload of a spring-loaded up-stop [N], in [0, 1e5], default 0; it is pressed
         against its rail with this force in the unloaded geometry (no clearance then: a
         clearance and a preload together are refused).
     upstop_stiffness : float or None
-        springs: the up-stop's contact stiffness [N/m], in [1e4, 1e10]; default: ``stiffness``
-        (a rigid roller on steel); a spring-loaded up-stop's spring rate.
+        springs: the up-stop's contact stiffness [N/m], in [1e4, 1e10]; None (not given):
+        ``stiffness`` (a rigid roller on steel); a spring-loaded up-stop's spring rate.
     """
 
     scenario: str | tuple[str, ...]
@@ -193,6 +194,18 @@ class LaunchContactSpec:
     upstop_clearance: float | None = None
     upstop_preload: float | None = None
     upstop_stiffness: float | None = None
+
+    def upstop(self) -> tuple[float, float, float] | None:
+        """The up-stops' (clearance [m], preload [N], stiffness [N/m]) with the defaults
+        filled in; None with ``large_mass``."""
+        if self.method != "springs":
+            return None
+        preload = self.upstop_preload or 0.0
+        clearance = self.upstop_clearance
+        if clearance is None:
+            clearance = 0.0 if preload > 0.0 else DEFAULT_UPSTOP_CLEARANCE
+        stiffness = self.stiffness if self.upstop_stiffness is None else self.upstop_stiffness
+        return clearance, preload, stiffness
 
 
 @dataclass(frozen=True)
@@ -366,7 +379,7 @@ def _read_launch_contact(data: Any) -> LaunchContactSpec:
                 )
             values[name] = None
     if method == "springs":
-        _resolve_upstop(values)
+        _check_upstop(values)
     if method == "large_mass" and scenario == "unilateral":
         raise ConfigError(
             "contact.method = 'large_mass' is not accepted with contact.scenario = "
@@ -376,9 +389,9 @@ def _read_launch_contact(data: Any) -> LaunchContactSpec:
     return LaunchContactSpec(scenario=scenario, **values)
 
 
-def _resolve_upstop(values):
-    """The up-stop defaults: clearance 0.5 mm without a preload, 0 with one; stiffness that of
-    the other wheels. A clearance together with a preload is refused."""
+def _check_upstop(values):
+    """A clearance together with a preload is refused (the defaults are filled in by
+    :meth:`LaunchContactSpec.upstop`, so that a case variant changing one key keeps them)."""
     clearance, preload = values["upstop_clearance"], values["upstop_preload"]
     if clearance is not None and clearance > 0.0 and preload > 0.0:
         raise ConfigError(
@@ -386,10 +399,6 @@ def _resolve_upstop(values):
             f"{preload:g} is not accepted: a spring-loaded up-stop is pressed against its rail "
             "(clearance 0), a rigid one has a clearance and no preload; expected one of them 0"
         )
-    if clearance is None:
-        values["upstop_clearance"] = 0.0 if preload > 0.0 else DEFAULT_UPSTOP_CLEARANCE
-    if values["upstop_stiffness"] is None:
-        values["upstop_stiffness"] = values["stiffness"]
 
 
 _RAIL_KIND_KEYS = {
@@ -638,6 +647,7 @@ class LaunchCase(Case):
                 **{
                     key: getattr(self.contact, key)
                     for key in _LAUNCH_CONTACT_KEYS[self.contact.method]
+                    if getattr(self.contact, key) is not None
                 },
             },
             "rails": rails,

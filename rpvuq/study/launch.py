@@ -433,7 +433,7 @@ def _contact_arguments(case):
     c = case.contact
     if c.method == "large_mass":
         return {"method": "large_mass", "mass_ratio": c.mass_ratio}
-    upstop = upstop_law(c.upstop_clearance or 0.0, c.upstop_preload or 0.0, c.upstop_stiffness)
+    upstop = upstop_law(*c.upstop())
     return {"method": "springs", "stiffness": c.stiffness, "dashpot": c.damping, "upstop": upstop}
 
 

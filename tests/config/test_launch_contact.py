@@ -21,17 +21,20 @@ def _case(contact=None, motion=None):
 
 def test_upstop_defaults():
     """A rigid up-stop with 0.5 mm clearance and the running wheels' stiffness; with a preload
-    the clearance defaults to 0."""
-    c = _case().contact
-    assert (c.upstop_clearance, c.upstop_preload, c.upstop_stiffness) == (
-        DEFAULT_UPSTOP_CLEARANCE,
-        0.0,
-        5e7,
-    )
+    the clearance defaults to 0. The defaults are filled in at use, so that a variant changing
+    the preload or the contact stiffness carries them along."""
+    case = _case()
+    assert case.contact.upstop() == (DEFAULT_UPSTOP_CLEARANCE, 0.0, 5e7)
     assert DEFAULT_UPSTOP_CLEARANCE == 5e-4
     c = _case({"stiffness": 2e7, "upstop_preload": 800.0, "upstop_stiffness": 1e6}).contact
-    assert (c.upstop_clearance, c.upstop_preload, c.upstop_stiffness) == (0.0, 800.0, 1e6)
-    assert _case({"stiffness": 2e7}).contact.upstop_stiffness == 2e7
+    assert c.upstop() == (0.0, 800.0, 1e6)
+    assert _case({"stiffness": 2e7}).contact.upstop() == (DEFAULT_UPSTOP_CLEARANCE, 0.0, 2e7)
+    assert case.with_values({"contact.upstop_preload": 500.0}).contact.upstop() == (
+        0.0,
+        500.0,
+        5e7,
+    )
+    assert case.with_values({"contact.stiffness": 1e8}).contact.upstop()[2] == 1e8
 
 
 @pytest.mark.parametrize(
@@ -66,6 +69,7 @@ def test_upstop_keys_round_trip_and_large_mass_has_none():
         None,
         None,
     )
+    assert rigid.upstop() is None
 
 
 def test_inertia_load_is_accepted_with_both_profiles():
