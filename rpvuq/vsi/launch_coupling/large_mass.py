@@ -120,7 +120,7 @@ def large_mass_vehicle(
     large_share = (m_l[:, None] * phi_w**2).sum(0)
     large_mode = large_share > 0.5
     zeta = np.where(large_mode, 0.0, body.damping_ratio)
-    g, condensed, reaction = _held_wheel_statics(system, dofs, column, acceleration)
+    g, condensed, reaction, inertia = _held_wheel_statics(system, dofs, column, acceleration)
     initial_map = shapes.T @ (mass @ g)
     static_stiffness = (m_l[:, None] * phi_w) @ ((omega**2)[:, None] * initial_map)
     _check_modal_stiffness(body, ratio, static_stiffness, condensed, total)
@@ -153,6 +153,8 @@ def large_mass_vehicle(
         large_mode=large_mode,
         initial_map=initial_map,
         static_stiffness=0.5 * (static_stiffness + static_stiffness.T),
+        inertia_trial=normal * inertia,
+        static_acceleration=float(acceleration),
     )
 
 
@@ -204,6 +206,8 @@ def _held_wheel_statics(system, dofs, column, acceleration):
     reaction : ndarray, shape (n_w,)
         The rails' static forces on the vehicle at the wheel dofs [N] (along the dof; times
         ``Wheel.normal`` the compressive-positive static loads).
+    inertia : ndarray, shape (n_w,)
+        The same per unit longitudinal acceleration, gravity off [N/(m/s²)].
     """
     n_w = dofs.size
     t = system.transform
@@ -219,12 +223,14 @@ def _held_wheel_statics(system, dofs, column, acceleration):
     g_r[rest] = -lu.solve(k_rw)
     g = np.asarray(t @ g_r)  # (n_dof, n_w): static shapes of unit wheel displacements
     condensed = np.asarray(k_s[wc] @ g_r)  # (n_w, n_w) the vehicle's stiffness at its wheels
-    weight = np.asarray(t.T @ _body_load(system, acceleration))
-    u_r = np.zeros(k_r.shape[0])
-    u_r[rest] = lu.solve(weight[rest])
+    loads = np.asarray(
+        t.T @ np.stack([_body_load(system, acceleration), _body_load(system, 1.0, 0.0)], 1)
+    )
+    u_r = np.zeros((k_r.shape[0], 2))
+    u_r[rest] = lu.solve(loads[rest])
     # the rails' static forces on the vehicle at the wheel dofs; compressive positive along n
-    reaction = np.asarray(k_s[wc] @ u_r).ravel() - weight[wc]
-    return g, condensed, reaction
+    reaction = np.asarray(k_s[wc] @ u_r) - loads[wc]
+    return g, condensed, reaction[:, 0], reaction[:, 1]
 
 
 def _check_modal_stiffness(body, ratio, static_stiffness, condensed, total):

@@ -44,14 +44,15 @@ def _wheel_moment(body, veh, loads):
     return np.tensordot(lever, loads, axes=(0, 0))
 
 
-@pytest.mark.parametrize("scenario", ["running_only", "all_wheels", "unilateral"])
-def test_load_transfer_balances_the_pitch_couple(bodies, vehicle, scenario):
+@pytest.mark.parametrize("scenario", ["running_only", "all_wheels", "unilateral", "large_mass"])
+def test_load_transfer_balances_the_pitch_couple(bodies, vehicle, large, scenario):
     """Per unit acceleration the wheel loads' pitch moment about the thrust point equals
     −m h (the d'Alembert couple, rear wheels gaining) and their vertical sum is zero, to the
     round-off of the sparse static solve (1e-7 of m h; measured 2e-9): the transfer is a full-FE
-    static solve, no modal truncation enters."""
+    static solve, no modal truncation enters (springs, and the wheels held for the large-mass
+    contact)."""
     body = bodies[0]
-    veh = vehicle(scenario)
+    veh = large("running_only") if scenario == "large_mass" else vehicle(scenario)
     couple, _ = _pitch_couple(body)
     assert couple > 0.0  # the centre of gravity is above the thrust point
     moment = _wheel_moment(body, veh, veh.inertia_trial)
