@@ -217,8 +217,12 @@ def _step_solve(problem: LaunchProblem, state: StepState, j0: int, j1: int, rail
     veh = problem.vehicle
     dt = problem.dt
     k, c, n = veh.stiffness, veh.dashpot, veh.normal
-    m_v, n_w = veh.n_modes, veh.wheel_shapes.shape[0]
-    iface = _spring_interface(veh, dt)
+    m_v = veh.n_modes
+    cache = problem.__dict__.setdefault("_step_cache", {})
+    if "iface" not in cache:  # the vehicle side of a step: the same for every window
+        cache["iface"] = _spring_interface(veh, dt)
+    iface = cache["iface"]
+    inverses = cache.setdefault("contact_inverses", {})
     coupled = rail is None
     if coupled:
         cl = step_coefficients(problem.launcher.omega, problem.launcher.zeta, dt)
@@ -230,7 +234,6 @@ def _step_solve(problem: LaunchProblem, state: StepState, j0: int, j1: int, rail
     q_l, qd_l = state.q_l, state.qd_l
     if coupled:
         q_l, qd_l = state.q_l.copy(), state.qd_l.copy()
-    zeros = np.zeros((n_w, n_w))
     for i in range(1, width):
         j = j0 + i
         av = iface.a_v @ y_v + iface.hold_v @ e_k
@@ -241,9 +244,9 @@ def _step_solve(problem: LaunchProblem, state: StepState, j0: int, j1: int, rail
             s_l, t_l = _launcher_contact_rows(problem, cl, j, aq, aqd)
         else:
             s_l = k * rail[0][:, i] + c * rail[1][:, i]
-            t_l = zeros
+            t_l = None
         fs = problem.static_trial[:, j]
-        f_new, e_new, alpha = _contact_step(veh, iface, alpha, s_l, t_l, s_v, sd_v, fs)
+        f_new, e_new, alpha = _contact_step(veh, iface, alpha, s_l, t_l, s_v, sd_v, fs, inverses)
         y_v = av + iface.gr_phi @ e_new
         if coupled:
             u_l = -(psi[:, j].T @ (n * f_new))
@@ -270,36 +273,49 @@ def _launcher_contact_rows(problem: LaunchProblem, cl, j: int, aq, aqd):
     return s_l, t_l
 
 
-def _contact_step(veh: VehicleModal, iface: _SpringInterface, alpha, s_l, t_l, s_v, sd_v, fs):
+def _contact_step(
+    veh: VehicleModal, iface: _SpringInterface, alpha, s_l, t_l, s_v, sd_v, fs, inverses=None
+):
     """The new contact forces ``f'``, weights ``e'`` and contact state of one step (module
     docstring; ``fs`` the static trial forces at the new time): one solve for bilateral
-    contacts, an active-set iteration over the compression-only wheels otherwise."""
+    contacts, an active-set iteration over the compression-only wheels otherwise. ``t_l`` None:
+    a prescribed rail (``T_L = 0``): the system is block triangular, ``e'`` from
+    ``(I − (1 − α) T_V)`` (its inverse kept in ``inverses`` per contact state) and ``f'`` from
+    it."""
     n = veh.normal
     only = veh.compression_only
     alpha_s = veh.static_active.astype(float)
     n_w = fs.size
     t_v, td_v = iface.t_v, iface.td_v
     eye = np.eye(n_w)
+    inverses = {} if inverses is None else inverses
     sweeps, settle = 0, False
     for _ in range(_MAX_ACTIVE_SET + n_w):
         da, db = alpha[:, None], (1.0 - alpha)[:, None]
-        mat = np.block(
-            [
-                [eye - da * (n[:, None] * t_l), da * (n[:, None] * td_v)],
-                [-da * t_l, eye - db * t_v],
-            ]
-        )
-        rhs = np.concatenate(
-            [
-                alpha * (fs + n * (s_l - sd_v)),
-                alpha * (n * fs + s_l) + (1.0 - alpha) * s_v - alpha_s * n * fs,
-            ]
-        )
-        sol = np.linalg.solve(mat, rhs)
-        f_new, e_new = sol[:n_w], sol[n_w:]
+        rhs_f = alpha * (fs + n * (s_l - sd_v))
+        rhs_e = alpha * (n * fs + s_l) + (1.0 - alpha) * s_v - alpha_s * n * fs
+        if t_l is None:
+            key = alpha.tobytes()
+            inverse = inverses.get(key)
+            if inverse is None:
+                inverse = inverses[key] = np.linalg.inv(eye - db * t_v)
+            e_new = inverse @ rhs_e
+            td_e = td_v @ e_new
+            f_new = rhs_f - alpha * n * td_e
+            rail_f = 0.0
+        else:
+            mat = np.empty((2 * n_w, 2 * n_w))
+            mat[:n_w, :n_w] = eye - da * (n[:, None] * t_l)
+            mat[:n_w, n_w:] = da * (n[:, None] * td_v)
+            mat[n_w:, :n_w] = -da * t_l
+            mat[n_w:, n_w:] = eye - db * t_v
+            sol = np.linalg.solve(mat, np.concatenate([rhs_f, rhs_e]))
+            f_new, e_new = sol[:n_w], sol[n_w:]
+            td_e = td_v @ e_new
+            rail_f = t_l @ f_new
         if not veh.unilateral:
             break
-        trial = fs + n * (s_l + t_l @ f_new - sd_v - td_v @ e_new)
+        trial = fs + n * (s_l + rail_f - sd_v - td_e)
         if settle:  # cycling: only release wheels in tension until none is left
             if not np.any(only & (f_new < 0.0)):
                 break
