@@ -17,6 +17,9 @@ name                    carrying wheels                                         
 user list               the wheels named (e.g. ``["port_top_front", ...]``)          bilateral
 ======================  ==========================================================  ==========
 
+(The contact column holds for the running and guide wheels; the up-stop wheels follow an
+:class:`UpstopLaw` where one is given, which the launch study always gives for spring contact.)
+
 In ``running_only`` the vehicle has no lateral (y) or yaw support; those rigid-body modes are
 neither loaded by the vertical contacts nor seen by the z sensors, and are kept as ω = 0 modes.
 
