@@ -10,13 +10,20 @@ as uncertain (a gain on it, uniform in [1 − variation, 1 + variation]). Keys::
                     named); variation in [0, 1) = 0.3
     [method]        samples: base samples of the Sobol design, a power of 2 in [16, 2^16] = 256;
                     seed >= 0 = 0; bootstrap in [0, 10000] = 200; confidence in (0, 1) = 0.95;
-                    draws: Monte Carlo draws of the what-if predictions in [256, 2^20] = 4096
+                    draws: Monte Carlo draws of the what-if predictions in [256, 2^20] = 4096;
+                    interval = "percentile" | "bca" = "percentile" (the bootstrap intervals:
+                    of the indices, and of the predicted means over the draws)
     [qualification] levels = {location = allowable peak [m/s²], ...} (sensor points);
                     probability in (0, 1) = 0.9: each point must stay below its level with it
-    [[whatif]]      name (text), segments = ["rail:index", ...], gain in [0, 1] = 0.3 (a
-                    grinding factor on the segments' unevenness)
+    [[whatif]]      name (text), segments = ["rail:index", ...], and either gain in [0, 1]
+                    = 0.3 (a grinding factor on the segments' unevenness) or profile = "FILE"
+                    (a rail CSV, the ``data/rails`` format, relative to this file: the
+                    segments run on its profile instead; each named segment's rail needs a
+                    column, sampled over the segment and the joining ramps, segment length
+                    / 20 either side, within the launcher)
     [recommend]     gain in [0, 1] = 0.3 (the grinding factor searched with);
-                    max_segments in [1, 1000] = 12
+                    max_segments in [1, 1000] = 12; budget in [1, 10^7] = 20000: the most
+                    subsets the exact search evaluates after its greedy start
 """
 
 import re
@@ -25,15 +32,19 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, ClassVar
 
+import numpy as np
+
 from rpvuq.config.cases import (
     Case,
     CaseInfo,
+    case_file,
     read_base_case,
     read_top_level,
     register_case_kind,
 )
 from rpvuq.config.rules import (
     REQUIRED,
+    Choice,
     Deferred,
     Integer,
     Real,
@@ -44,6 +55,8 @@ from rpvuq.config.rules import (
 from rpvuq.constants import LAUNCHER_LENGTH, RAILS, SENSORS
 from rpvuq.errors import ConfigError
 from rpvuq.errors import show_value as _show
+from rpvuq.excitation.rail_profiles import read_rail_csv
+from rpvuq.excitation.rail_segments import segment_edges
 
 __all__ = ["MaintenanceCase", "WhatIf"]
 
@@ -53,11 +66,21 @@ _SEGMENT = re.compile(r"([a-z_]+):(\d+)")
 
 @dataclass(frozen=True)
 class WhatIf:
-    """One ``[[whatif]]`` option: grind ``segments`` ((rail, index) pairs) by ``gain``."""
+    """One ``[[whatif]]`` option: grind ``segments`` ((rail, index) pairs) by ``gain``, or, with
+    a ``profile`` file, replace their unevenness by that file's (``gain`` is then 0: nothing of
+    the old profile is left on them)."""
 
     name: str
     segments: tuple[tuple[str, int], ...]
     gain: float
+    profile: Path | None = None
+
+    def describe(self) -> str:
+        """What the option does, in a few words."""
+        names = ", ".join(f"{r}:{s}" for r, s in self.segments)
+        if self.profile is not None:
+            return f"replace {names} by the profile of {self.profile.name}"
+        return f"grind {names} to {self.gain:g}"
 
 
 def _segments_of(value: Any, path: str, rails: tuple[str, ...], n: int):
@@ -105,11 +128,13 @@ class MaintenanceCase(Case):
     bootstrap: int
     confidence: float
     draws: int
+    interval: str
     levels: dict
     probability: float
     whatifs: tuple[WhatIf, ...]
     recommend_gain: float
     max_segments: int
+    budget: int
     source_path: Path | None
     base_dir: Path
 
@@ -162,7 +187,7 @@ class MaintenanceCase(Case):
         levels = _levels(qual["levels"])
         n = int(-(-LAUNCHER_LENGTH // seg["length"]))
         whatifs = tuple(
-            _whatif(entry, f"whatif[{i}]", rails, n)
+            _whatif(entry, f"whatif[{i}]", rails, n, seg["length"], base_dir, info)
             for i, entry in enumerate(data.get("whatif", []))
         )
         rec = read_table(data.get("recommend", {}), "recommend", _RECOMMEND_RULES)
@@ -178,11 +203,13 @@ class MaintenanceCase(Case):
             bootstrap=method["bootstrap"],
             confidence=method["confidence"],
             draws=method["draws"],
+            interval=method["interval"],
             levels=levels,
             probability=qual["probability"],
             whatifs=whatifs,
             recommend_gain=rec["gain"],
             max_segments=rec["max_segments"],
+            budget=rec["budget"],
             source_path=source_path,
             base_dir=base_dir,
         )
@@ -198,14 +225,16 @@ class MaintenanceCase(Case):
                 "variation": self.variation,
             },
             "method": {
-                k: getattr(self, k) for k in ("samples", "seed", "bootstrap", "confidence", "draws")
+                k: getattr(self, k)
+                for k in ("samples", "seed", "bootstrap", "confidence", "draws", "interval")
             },
             "qualification": {"levels": dict(self.levels), "probability": self.probability},
-            "whatif": [
-                {"name": w.name, "segments": [f"{r}:{k}" for r, k in w.segments], "gain": w.gain}
-                for w in self.whatifs
-            ],
-            "recommend": {"gain": self.recommend_gain, "max_segments": self.max_segments},
+            "whatif": [_whatif_dict(w) for w in self.whatifs],
+            "recommend": {
+                "gain": self.recommend_gain,
+                "max_segments": self.max_segments,
+                "budget": self.budget,
+            },
         }
 
     def summary(self) -> str:
@@ -215,9 +244,20 @@ class MaintenanceCase(Case):
             f"{self.n_segments} segments of {self.segment_length:g} m "
             f"(gains +-{self.variation:g}), "
             f"{len(self.whatifs)} what-if options, {len(self.levels)} qualification levels; "
-            f"{len(self.rails) * self.n_segments + 2} launches"
+            f"{self.launches} launches"
         )
 
+    @property
+    def launches(self) -> int:
+        """Launches the study takes: one per segment, one with the studied segments flat, one
+        with the case's own rails, one per what-if that replaces segments by a profile."""
+        replaced = sum(w.profile is not None for w in self.whatifs)
+        return len(self.rails) * self.n_segments + 2 + replaced
+
+
+#: Bootstrap interval methods (those of :mod:`rpvuq.uq.bootstrap`, which config may not import;
+#: a test checks that the two agree).
+INTERVALS = ("percentile", "bca")
 
 _SEGMENT_RULES = {
     "length": (Real(0.25, LAUNCHER_LENGTH, unit="m"), 1.0),
@@ -230,6 +270,7 @@ _METHOD_RULES = {
     "bootstrap": (Integer(0, 10_000), 200),
     "confidence": (Real(0.0, 1.0, lo_open=True, hi_open=True), 0.95),
     "draws": (Integer(256, 2**20), 4096),
+    "interval": (Choice(INTERVALS), "percentile"),
 }
 _QUAL_RULES = {
     "levels": (Deferred(), {}),
@@ -238,6 +279,7 @@ _QUAL_RULES = {
 _RECOMMEND_RULES = {
     "gain": (Real(0.0, 1.0), 0.3),
     "max_segments": (Integer(1, 1000), 12),
+    "budget": (Integer(1, 10**7), 20_000),
 }
 
 
@@ -254,15 +296,60 @@ def _levels(value: Any) -> dict:
     return out
 
 
-def _whatif(entry: Any, path: str, rails, n) -> WhatIf:
+def _whatif(entry: Any, path: str, rails, n, length, base_dir, info) -> WhatIf:
     rules = {
         "name": (_NAME, REQUIRED),
         "segments": (Deferred(), REQUIRED),
         "gain": (Real(0.0, 1.0), 0.3),
+        "profile": (_PROFILE_FILE, None),
     }
     values = read_table(entry, path, rules)
-    return WhatIf(
-        values["name"],
-        _segments_of(values["segments"], f"{path}.segments", rails, n),
-        values["gain"],
-    )
+    segments = _segments_of(values["segments"], f"{path}.segments", rails, n)
+    if values["profile"] is None:
+        return WhatIf(values["name"], segments, values["gain"])
+    if "gain" in entry:
+        raise ConfigError(
+            f"{path}: gain and profile both given; accepted: a grinding gain or a replacement "
+            "profile"
+        )
+    key = f"{path}.profile"
+    profile = case_file(values["profile"], base_dir, key, info)
+    _check_profile(profile, key, segments, length)
+    return WhatIf(values["name"], segments, 0.0, profile)
+
+
+def _check_profile(path: Path, key: str, segments, length: float) -> None:
+    """The profile file reads as a rail CSV, has each segment's rail, and samples it over the
+    segment and the ramps that join it (length / 20 either side, within the launcher)."""
+    try:
+        x, columns = read_rail_csv(path)
+    except ConfigError as exc:
+        raise ConfigError(f"{key}: {exc}") from None
+    for rail, k in segments:
+        if rail not in columns:
+            raise ConfigError(
+                f"{key} = '{path.name}': has no column for rail {rail!r} (segment {rail}:{k}); "
+                f"its rails: {', '.join(columns) or 'none'}"
+            )
+        edges = segment_edges(0.0, length, k + 2)[k : k + 2]
+        lo = max(edges[0] - length / 20.0, 0.0)
+        hi = min(edges[1] + length / 20.0, LAUNCHER_LENGTH)
+        valid = x[~np.isnan(columns[rail])]
+        if valid.size == 0 or valid[0] > lo + 1e-9 or valid[-1] < hi - 1e-9:
+            have = f"[{valid[0]:g}, {valid[-1]:g}] m" if valid.size else "no samples"
+            raise ConfigError(
+                f"{key} = '{path.name}': rail {rail!r} is sampled over {have}; segment {rail}:{k} "
+                f"needs x in [{lo:g}, {hi:g}] m (the segment and its joining ramps)"
+            )
+
+
+def _whatif_dict(w: WhatIf) -> dict:
+    out = {"name": w.name, "segments": [f"{r}:{k}" for r, k in w.segments]}
+    if w.profile is None:
+        out["gain"] = w.gain
+    else:
+        out["profile"] = str(w.profile)
+    return out
+
+
+_PROFILE_FILE = Text(re.compile(r".{1,4096}", re.DOTALL), "a rail CSV file relative to this file")

@@ -1,26 +1,30 @@
 r"""The rail-maintenance study: which rail segments drive the track-induced vibration, what
-grinding them would change, and the fewest to grind so that every point meets its level.
+grinding or replacing them would change, and the fewest to maintain so that every point meets
+its level.
 
-The track response is linear in the rail unevenness (the vehicle on its rails: bilateral
-contact springs, the launcher coupling linear too), and segment gains enter the rails linearly
-(:class:`rpvuq.excitation.rail_segments.SegmentedRails`, a partition of unity). So the track
-source's z acceleration at the sensor points for any gains g is exactly
+The track response is exactly linear in the segment gains (:mod:`rpvuq.uq.maintenance_basis`:
+one launch per segment, plus one per what-if that replaces segments by a profile), so every
+sample afterwards is a matrix product. The superposition is checked: with all gains 1 the basis
+gives the case's own track response (``superposition_error``).
 
-    a(g; t) = a_fixed(t) + Σ_rk g_rk a_rk(t),
+Outputs (the variables :mod:`rpvuq.report.maintenance` draws), each gain uniform in
+[1 − v, 1 + v] over ``draws`` Monte Carlo draws:
 
-with a_rk the response to segment k of rail r alone (gain 1 there, 0 on every other studied
-segment) and a_fixed that of the rails not studied. One launch per segment (plus one) builds
-the basis; every sample afterwards is a matrix product. The superposition is checked: with all
-gains 1 the basis gives the case's own track response (``superposition_error``).
+- ``segment_ST(rail, segment, location, statistic)`` with bounds: pick-freeze Sobol of the
+  peak and RMS of the track response over its window;
+- ``baseline_*``, ``whatif_*(maintenance, location, statistic)``, ``recommended_*`` [m/s²]:
+  ``_mean`` the mean over the draws; ``_low``/``_high`` the 5 % and 95 % quantiles over the
+  draws (the spread the gains cause: where one launch falls); ``_mean_low``/``_mean_high`` the
+  bootstrap confidence interval of the mean (resampling the draws, percentile or BCa at
+  ``confidence``: how well the draws pin the mean down);
+- ``exceedance_*`` [1]: the probability that the peak exceeds the case's level;
+- the recommendation: the fewest segments whose grinding to ``recommend.gain`` brings every
+  point with a level below it with the required probability, or the closest to that, by the
+  exact search of :mod:`rpvuq.uq.maintenance_search` (attrs ``recommendation_proven``,
+  ``recommendation_subsets``: subsets evaluated, ``recommendation_launches``).
 
-Outputs (the variables :mod:`rpvuq.report.maintenance` draws): ``segment_ST(rail, segment,
-location, statistic)`` with bounds (pick-freeze Sobol of the peak and RMS of a(g) over the track
-source's window, each segment's gain uniform in [1 − v, 1 + v]); ``baseline_*`` and
-``whatif_*(maintenance, location, statistic)`` (mean and the 5–95 % range over the gains);
-``exceedance_*`` (the probability that the peak exceeds the case's level); the recommendation
-(greedy: grind, at each step, the segment that lowers most the largest excess of a point's
-``probability``-quantile of the peak over its level, until every point meets it or
-``max_segments`` are chosen) and the number of launches all of it took.
+A what-if that replaces segments by a profile takes the profile as given (no gain uncertainty on
+it); the other segments keep their uncertain gains.
 """
 
 import numpy as np
@@ -29,72 +33,22 @@ import xarray as xr
 from rpvuq.config import MaintenanceCase
 from rpvuq.constants import RAILS
 from rpvuq.errors import ConfigError
-from rpvuq.excitation.rail_segments import SegmentedRails, segment_edges
-from rpvuq.study.launch import launch_rails, prepare_launch
+from rpvuq.excitation.rail_segments import segment_edges
 from rpvuq.study.registry import register_study
+from rpvuq.uq.bootstrap import bootstrap_interval
+from rpvuq.uq.maintenance_basis import SegmentBasis, segment_basis
+from rpvuq.uq.maintenance_search import search_segments
 from rpvuq.uq.sobol import sobol
 
-__all__ = ["SegmentBasis", "run_maintenance", "segment_basis"]
+__all__ = [
+    "SegmentBasis",
+    "analyse_maintenance",
+    "mean_interval",
+    "run_maintenance",
+    "segment_basis",
+]
 
 _STATISTICS = ("peak", "rms")
-
-
-class SegmentBasis:
-    """The track response per segment: ``fixed (L, T)`` and ``basis (K, L, T)`` [m/s²] for the K
-    (rail, segment) pairs ``segments``; :meth:`evaluate` gives peak and RMS for any gains."""
-
-    def __init__(self, segments, fixed, basis, locations):
-        self.segments, self.fixed, self.basis = list(segments), fixed, basis
-        self.locations = locations
-
-    def response(self, gains: np.ndarray) -> np.ndarray:
-        """a(g) for gains (n, K): (n, L, T)."""
-        return self.fixed[None] + np.einsum("nk,klt->nlt", gains, self.basis)
-
-    def evaluate(self, gains: np.ndarray, chunk: int = 256) -> np.ndarray:
-        """(n, L, 2): peak |a| and RMS of a over the window, for gains (n, K)."""
-        gains = np.atleast_2d(np.asarray(gains, float))
-        out = np.empty((gains.shape[0], self.fixed.shape[0], 2))
-        for start in range(0, gains.shape[0], chunk):
-            a = self.response(gains[start : start + chunk])
-            out[start : start + chunk, :, 0] = np.abs(a).max(axis=-1)
-            out[start : start + chunk, :, 1] = np.sqrt(np.mean(a * a, axis=-1))
-        return out
-
-
-def _track(ds) -> np.ndarray:
-    """The track source's acceleration (L, T) over its window (zeros outside it)."""
-    a = ds["acceleration"].sel(source="track_unevenness").transpose("location", "time").values
-    return np.nan_to_num(a, nan=0.0)
-
-
-def segment_basis(case: MaintenanceCase) -> tuple[SegmentBasis, float, int]:
-    """The segment basis of a case, the superposition error (relative to the track response's
-    peak) and the number of launches it took."""
-    setup = prepare_launch(case.base)
-    rails = launch_rails(case.base)
-    n = case.n_segments
-    off = {n: 0.0 for n in setup.sources if n not in ("track_unevenness", "launcher_feedback")}
-
-    def run(gains):
-        segmented = SegmentedRails(rails, gains, segment_length=case.segment_length)
-        return setup.run(rails=segmented, levels=off)
-
-    zero = {r: np.zeros(n) for r in case.rails}
-    fixed_ds = run(zero)
-    fixed = _track(fixed_ds)
-    segments = [(r, k) for r in case.rails for k in range(n)]
-    basis = np.empty((len(segments), *fixed.shape))
-    for i, (rail, k) in enumerate(segments):
-        gains = {r: np.zeros(n) for r in case.rails}
-        gains[rail][k] = 1.0
-        basis[i] = _track(run(gains)) - fixed
-    nominal = _track(setup.run(levels=off))
-    rebuilt = fixed + basis.sum(axis=0)
-    scale = np.abs(nominal).max()
-    error = float(np.abs(rebuilt - nominal).max() / scale) if scale > 0 else 0.0
-    locations = list(fixed_ds["location"].values)
-    return SegmentBasis(segments, fixed, basis, locations), error, len(segments) + 2
 
 
 def _draws(case, rng, k) -> np.ndarray:
@@ -102,9 +56,52 @@ def _draws(case, rng, k) -> np.ndarray:
     return rng.uniform(1.0 - v, 1.0 + v, size=(case.draws, k))
 
 
-def _summary(values: np.ndarray):
-    """mean, 5 % and 95 % over the draws: (L, 2) each, from (draws, L, 2)."""
-    return values.mean(axis=0), np.quantile(values, 0.05, axis=0), np.quantile(values, 0.95, axis=0)
+def mean_interval(values, rng, bootstrap: int, confidence: float, interval: str = "percentile"):
+    """Bootstrap confidence interval of the mean over the first axis.
+
+    Parameters
+    ----------
+    values : array_like, shape (n, ...)
+        The draws.
+    rng : numpy.random.Generator
+        Draws the resamples (n indices with replacement, ``bootstrap`` times).
+    bootstrap : int
+        Replicates B >= 20.
+    confidence : float
+        In (0, 1).
+    interval : {"percentile", "bca"}
+        As :func:`rpvuq.uq.bootstrap.bootstrap_interval` (BCa with the leave-one-out means).
+
+    Returns
+    -------
+    (low, high) : ndarrays of shape values.shape[1:]
+    """
+    x = np.asarray(values, float)
+    n = x.shape[0]
+    if n < 2 or bootstrap < 20:
+        raise ConfigError(f"values: {n} draws, bootstrap = {bootstrap}: expected >= 2 and >= 20")
+    per = max(1, int(2e7 // max(x.size, 1)))  # replicates per batch: ~2e7 numbers at a time
+    reps = np.empty((bootstrap, *x.shape[1:]))
+    for start in range(0, bootstrap, per):
+        stop = min(start + per, bootstrap)
+        idx = rng.integers(0, n, size=(stop - start, n))
+        reps[start:stop] = x[idx].mean(axis=1)
+    jack = (x.sum(axis=0)[None] - x) / (n - 1) if interval == "bca" else None
+    return bootstrap_interval(x.mean(axis=0), reps, confidence, interval, jack)
+
+
+def _summary(values: np.ndarray, case, rng) -> dict:
+    """Mean, 5 % and 95 % over the draws, and the interval of the mean: (L, 2) each."""
+    out = {
+        "mean": values.mean(axis=0),
+        "low": np.quantile(values, 0.05, axis=0),
+        "high": np.quantile(values, 0.95, axis=0),
+    }
+    if case.bootstrap:
+        out["mean_low"], out["mean_high"] = mean_interval(
+            values, rng, case.bootstrap, case.confidence, case.interval
+        )
+    return out
 
 
 def _exceedance(peaks: np.ndarray, levels: np.ndarray) -> np.ndarray:
@@ -119,37 +116,48 @@ def _grind(gains, index, factor):
     return g
 
 
+def _whatif_values(basis, draws, whatif, index_of):
+    """(draws, L, 2) after a what-if: its segments ground (gain times the factor) or replaced
+    (gain 0 on them, the profile's response added)."""
+    index = [index_of[s] for s in whatif.segments]
+    extra = basis.replacements.get(whatif.name) if whatif.profile is not None else None
+    return basis.evaluate(_grind(draws, index, whatif.gain), extra)
+
+
 def _recommend(case, basis, draws, levels):
-    """Greedy search (module docstring): the chosen indices and whether they meet the levels."""
-    chosen: list[int] = []
-    gains = draws
+    """The exact search on the points with a level: (result or None, gains after it)."""
     has_level = ~np.isnan(levels)
     if not has_level.any():
-        return chosen, True, gains
+        return None, draws
+    response = basis.response(draws)[:, has_level]
+    result = search_segments(
+        response,
+        basis.basis[:, has_level],
+        draws,
+        levels[has_level],
+        case.probability,
+        case.recommend_gain,
+        case.max_segments,
+        case.budget,
+    )
+    return result, _grind(draws, list(result.chosen), case.recommend_gain)
 
-    def shortfall(g):
-        # how far the p-quantile of each point's peak lies above its level (0: every point
-        # stays below its level with probability >= p); smooth in the gains, unlike the
-        # exceedance probability itself, which a single grind may leave at 1
-        peaks = basis.evaluate(g)[:, has_level, 0]
-        quantile = np.quantile(peaks, case.probability, axis=0)
-        return float(np.max(np.maximum(quantile / levels[has_level] - 1.0, 0.0)))
 
-    current = shortfall(gains)
-    while current > 0 and len(chosen) < case.max_segments:
-        trials = []
-        for i in range(len(basis.segments)):
-            if i in chosen:
-                trials.append(np.inf)
-                continue
-            trials.append(shortfall(_grind(gains, [i], case.recommend_gain)))
-        best = int(np.argmin(trials))
-        if not trials[best] < current:
-            break
-        chosen.append(best)
-        gains = _grind(gains, [best], case.recommend_gain)
-        current = trials[best]
-    return chosen, current == 0, gains
+def _stat_vars(prefix: str, summary: dict, what: str, case, dims=("location", "statistic")):
+    """The Dataset variables of a summary (mean, spread, interval of the mean)."""
+    acc = {"units": "m/s^2"}
+    conf = f"{100 * case.confidence:g} % bootstrap confidence interval of the mean"
+    names = {
+        "mean": f"mean over the gains {what}",
+        "low": f"5 % quantile over the gains {what}",
+        "high": f"95 % quantile over the gains {what}",
+        "mean_low": f"{conf} {what}, lower end",
+        "mean_high": f"{conf} {what}, upper end",
+    }
+    return {
+        f"{prefix}_{key}": (dims, value, {**acc, "long_name": names[key]})
+        for key, value in summary.items()
+    }
 
 
 def run_maintenance(case: MaintenanceCase) -> xr.Dataset:
@@ -157,62 +165,66 @@ def run_maintenance(case: MaintenanceCase) -> xr.Dataset:
     if not isinstance(case, MaintenanceCase):
         raise ConfigError(f"case = {type(case).__name__}: expected a MaintenanceCase")
     basis, error, launches = segment_basis(case)
-    k, n_seg = len(basis.segments), case.n_segments
+    return analyse_maintenance(case, basis, error, launches)
+
+
+def _indices(case, basis):
+    """Sobol indices of the segment gains (None without gain uncertainty)."""
+    if case.variation == 0:
+        return None
+    k = len(basis.segments)
     names = [f"{r}:{s}" for r, s in basis.segments]
     problem = {"names": names, "bounds": [[1 - case.variation, 1 + case.variation]] * k}
-    locations = basis.locations
 
     def func(x):
-        values = basis.evaluate(x)
         return xr.DataArray(
-            values,
+            basis.evaluate(x),
             dims=("sample", "location", "statistic"),
-            coords={"location": locations, "statistic": list(_STATISTICS)},
+            coords={"location": basis.locations, "statistic": list(_STATISTICS)},
         )
 
-    if case.variation > 0:
-        indices = sobol(
-            func,
-            problem,
-            case.samples,
-            seed=case.seed,
-            bootstrap=case.bootstrap,
-            confidence=case.confidence,
-        )
-    else:  # no uncertainty: no indices
-        indices = None
+    return sobol(
+        func,
+        problem,
+        case.samples,
+        seed=case.seed,
+        bootstrap=case.bootstrap,
+        confidence=case.confidence,
+        interval=case.interval,
+    )
+
+
+def analyse_maintenance(case: MaintenanceCase, basis: SegmentBasis, error=0.0, launches=0):
+    """The maintenance Dataset from a case's segment basis (no launch: matrix products only).
+
+    ``error`` and ``launches`` are the basis' superposition error and launch count (attrs).
+    """
+    k, n_seg = len(basis.segments), case.n_segments
+    locations = basis.locations
+    indices = _indices(case, basis)
     rng = np.random.default_rng(case.seed)
     draws = _draws(case, rng, k)
+    boot = np.random.default_rng(np.random.SeedSequence(case.seed).spawn(1)[0])
     levels = np.array([case.levels.get(loc, np.nan) for loc in locations])
     base_values = basis.evaluate(draws)
-    b_mean, b_low, b_high = _summary(base_values)
     index_of = {seg: i for i, seg in enumerate(basis.segments)}
-    what = [
-        _summary(basis.evaluate(_grind(draws, [index_of[s] for s in w.segments], w.gain)))
-        for w in case.whatifs
-    ]
-    w_exceed = [
-        _exceedance(
-            basis.evaluate(_grind(draws, [index_of[s] for s in w.segments], w.gain))[:, :, 0],
-            levels,
-        )
-        for w in case.whatifs
-    ]
-    chosen, meets, rec_gains = _recommend(case, basis, draws, levels)
+    what_values = [_whatif_values(basis, draws, w, index_of) for w in case.whatifs]
+    result, rec_gains = _recommend(case, basis, draws, levels)
+    chosen = list(result.chosen) if result is not None else []
     rec_values = basis.evaluate(rec_gains)
-    r_mean, r_low, r_high = _summary(rec_values)
 
-    seg_coords = {
+    edges = segment_edges(0.0, case.segment_length, n_seg)
+    coords = {
         "rail": ("rail", [r for r in RAILS if r in case.rails], {"long_name": "rail"}),
         "segment": ("segment", np.arange(n_seg), {"units": "1", "long_name": "segment index"}),
         "segment_start": (
             "segment",
-            segment_edges(0.0, case.segment_length, n_seg)[:-1],
+            edges[:-1],
             {"units": "m", "long_name": "segment start along the launcher"},
         ),
         "segment_end": (
             "segment",
-            segment_edges(0.0, case.segment_length, n_seg)[1:],
+            edges[1:],
             {"units": "m", "long_name": "segment end along the launcher"},
         ),
         "location": ("location", locations, {"long_name": "sensor point"}),
@@ -220,24 +232,19 @@ def run_maintenance(case: MaintenanceCase) -> xr.Dataset:
         "maintenance": ("maintenance", [w.name for w in case.whatifs], {"long_name": "what-if"}),
         "maintenance_description": (
             "maintenance",
-            [
-                f"grind {', '.join(f'{r}:{s}' for r, s in w.segments)} to {w.gain:g}"
-                for w in case.whatifs
-            ],
+            [w.describe() for w in case.whatifs],
             {"long_name": "what the option does"},
         ),
         "recommended": ("recommended", np.arange(len(chosen)), {"units": "1", "long_name": "rank"}),
     }
-    acc = {"units": "m/s^2"}
     data = {
-        "baseline_mean": (("location", "statistic"), b_mean, {**acc, "long_name": "mean before"}),
-        "baseline_low": (("location", "statistic"), b_low, {**acc, "long_name": "5 % before"}),
-        "baseline_high": (("location", "statistic"), b_high, {**acc, "long_name": "95 % before"}),
+        **_stat_vars("baseline", _summary(base_values, case, boot), "before", case),
+        **_stat_vars(
+            "recommended", _summary(rec_values, case, boot), "after the recommendation", case
+        ),
         "recommended_rail": (
             ("recommended",),
-            np.array([basis.segments[i][0] for i in chosen], dtype=object).astype(str)
-            if chosen
-            else np.array([], dtype=str),
+            np.array([basis.segments[i][0] for i in chosen], dtype=str),
             {"units": "1", "long_name": "rail to maintain"},
         ),
         "recommended_segment": (
@@ -245,36 +252,18 @@ def run_maintenance(case: MaintenanceCase) -> xr.Dataset:
             np.array([basis.segments[i][1] for i in chosen], dtype=int),
             {"units": "1", "long_name": "segment to maintain"},
         ),
-        "recommended_mean": (
-            ("location", "statistic"),
-            r_mean,
-            {**acc, "long_name": "mean after the recommendation"},
-        ),
-        "recommended_low": (("location", "statistic"), r_low, {**acc, "long_name": "5 % after"}),
-        "recommended_high": (("location", "statistic"), r_high, {**acc, "long_name": "95 % after"}),
     }
     if case.whatifs:
-        data["whatif_mean"] = (
-            ("maintenance", "location", "statistic"),
-            np.stack([w[0] for w in what]),
-            {**acc, "long_name": "mean after the option"},
-        )
-        data["whatif_low"] = (
-            ("maintenance", "location", "statistic"),
-            np.stack([w[1] for w in what]),
-            {**acc, "long_name": "5 % after"},
-        )
-        data["whatif_high"] = (
-            ("maintenance", "location", "statistic"),
-            np.stack([w[2] for w in what]),
-            {**acc, "long_name": "95 % after"},
-        )
+        summaries = [_summary(v, case, boot) for v in what_values]
+        stacked = {key: np.stack([s[key] for s in summaries]) for key in summaries[0]}
+        dims = ("maintenance", "location", "statistic")
+        data.update(_stat_vars("whatif", stacked, "after the option", case, dims))
     if case.levels:
         prob = {"units": "1"}
         data["allowable_acceleration"] = (
             ("location",),
             levels,
-            {**acc, "long_name": "allowable peak |z acceleration|"},
+            {"units": "m/s^2", "long_name": "allowable peak |z acceleration|"},
         )
         data["exceedance_baseline"] = (
             ("location",),
@@ -289,7 +278,7 @@ def run_maintenance(case: MaintenanceCase) -> xr.Dataset:
         if case.whatifs:
             data["exceedance_whatif"] = (
                 ("maintenance", "location"),
-                np.stack(w_exceed),
+                np.stack([_exceedance(v[:, :, 0], levels) for v in what_values]),
                 {**prob, "long_name": "P(peak > level) after the option"},
             )
     if indices is not None:
@@ -303,15 +292,35 @@ def run_maintenance(case: MaintenanceCase) -> xr.Dataset:
                 grid,
                 {"units": "1", "long_name": f"{name} of the segment's unevenness"},
             )
-    return xr.Dataset(data, coords=seg_coords).assign_attrs(
+    attrs = dict(
         required_probability=float(case.probability),
-        recommendation_meets_requirement=int(meets),
         recommendation_launches=int(launches),
         launches=int(launches),
-        superposition_error=error,
+        superposition_error=float(error),
         evaluations=int(indices.attrs.get("n_evaluations", 0)) if indices is not None else 0,
         base_case=case.base.name,
+        confidence=float(case.confidence),
+        interval=case.interval,
+        bootstrap=int(case.bootstrap),
     )
+    attrs.update(_search_attrs(case, basis, result))
+    return xr.Dataset(data, coords=coords).assign_attrs(attrs)
+
+
+def _search_attrs(case, basis, result) -> dict:
+    """What the search found and what it cost."""
+    if result is None:  # no level: nothing to meet
+        return {"recommendation_meets_requirement": 1, "recommendation_proven": 1}
+    names = [f"{basis.segments[i][0]}:{basis.segments[i][1]}" for i in result.greedy]
+    return {
+        "recommendation_meets_requirement": int(result.meets),
+        "recommendation_proven": int(result.proven),
+        "recommendation_subsets": int(result.evaluations),
+        "recommendation_pruned": int(result.pruned),
+        "recommendation_budget": int(case.budget),
+        "recommendation_value": float(result.value),
+        "recommendation_greedy": ", ".join(names) or "none",
+    }
 
 
 def _base_modes(case, n_modes=None):
