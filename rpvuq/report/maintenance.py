@@ -1,6 +1,6 @@
-"""Sections of a rail-maintenance study's Dataset (issue 15), by the variables it must hold.
+"""Sections of a rail-maintenance study's Dataset (issue 15), by the variables it holds.
 
-The maintenance study (``rpvuq.uq``, still to come) writes the variables below; each section is
+The maintenance study (:mod:`rpvuq.uq.maintenance`) writes the variables below; each section is
 drawn when its first-named variable is there, and every other variable is optional. Dimensions:
 ``rail`` (the six rails of :data:`rpvuq.constants.RAILS`), ``segment`` (0, 1, ... along the
 launcher), ``location`` (the equipment points), ``statistic`` (``"peak"``, ``"rms"``),
@@ -14,8 +14,10 @@ as a map rail × position per (location, statistic), and the :data:`TOP_SEGMENTS
 segments per output in a table.
 
 What-if — ``whatif_mean(maintenance, location, statistic)`` [m/s²]: the expected peak/RMS
-acceleration after the maintenance option; ``whatif_low``, ``whatif_high`` its bounds;
-``baseline_mean``, ``baseline_low``, ``baseline_high`` (location, statistic) before; coordinate
+acceleration after the maintenance option; ``whatif_low``, ``whatif_high`` its bounds (the 5 %
+and 95 % quantiles over the uncertain gains); ``whatif_mean_low``, ``whatif_mean_high`` the
+confidence interval of the mean (attrs ``confidence``, ``interval``, ``bootstrap``);
+``baseline_*`` (location, statistic) the same before; coordinate
 ``maintenance_description(maintenance)`` (free text, e.g. "grind port_top 3–5 by 0.5").
 
 Exceedance — ``exceedance_baseline(location, ...)`` and ``exceedance_whatif(maintenance,
@@ -27,7 +29,10 @@ Recommendation — ``recommended_rail(recommended)`` (str) and ``recommended_seg
 (int): the segments to maintain; ``recommended_exceedance(location, ...)`` [1] and
 ``recommended_mean``/``_low``/``_high(location, statistic)`` [m/s²] after it; attrs
 ``recommendation_meets_requirement`` (1: every point below its level with the required
-probability; 0: the best achievable), ``recommendation_launches`` (launches the search took).
+probability; 0: the best achievable), ``recommendation_launches`` (launches the search took),
+optionally ``recommendation_proven`` (1: the exact search ran to its end, the set is minimal;
+0: the best found within ``recommendation_budget``), ``recommendation_subsets`` (subsets
+evaluated), ``recommendation_greedy`` (the greedy choice, text).
 
 Qualification margins — ``allowable_acceleration(location, ...)`` [m/s²] against the upper bound
 (else the mean) of the baseline and of the recommendation: margin = 20 log10(allowable /
@@ -59,6 +64,10 @@ VARIABLES = {
         "baseline_mean",
         "baseline_low",
         "baseline_high",
+        "whatif_mean_low",
+        "whatif_mean_high",
+        "baseline_mean_low",
+        "baseline_mean_high",
     ),
     "exceedance": ("exceedance_baseline", "exceedance_whatif", "allowable_acceleration"),
     "recommendation": (
@@ -173,6 +182,30 @@ def _bounds_text(ds, prefix, where) -> str:
     return text
 
 
+def _interval_text(ds, prefix, where) -> str:
+    """``[low, high]`` of the interval of the mean of ``prefix``, or a dash."""
+    names = (f"{prefix}_mean_low", f"{prefix}_mean_high")
+    if not all(n in ds for n in names):
+        return "–"
+    lo, hi = (display(ds[n])[0] for n in names)
+    sub = {d: k for d, k in where.items() if d in lo.dims}
+    return f"[{number(float(lo.isel(sub).values))}, {number(float(hi.isel(sub).values))}]"
+
+
+def _interval_caption(ds) -> str:
+    if "whatif_mean_low" not in ds:
+        return "Mean over the gains [5 %, 95 % over the gains] before and after."
+    confidence = float(ds.attrs.get("confidence", 0.95))
+    method = {"bca": "BCa", "percentile": "percentile"}.get(str(ds.attrs.get("interval")), "")
+    replicates = ds.attrs.get("bootstrap")
+    how = f"{method} bootstrap" + (f", {number(replicates)} replicates" if replicates else "")
+    return (
+        "Mean over the gains [5 %, 95 % over the gains: where one launch falls] before and "
+        f"after; CI: the {number(100 * confidence)} % confidence interval of the mean ({how} "
+        "over the draws: how closely the draws fix the mean)."
+    )
+
+
 def _whatif(ds, dpi) -> Section:
     after = ds["whatif_mean"].transpose("maintenance", ...)
     _, unit = display(after)
@@ -184,7 +217,9 @@ def _whatif(ds, dpi) -> Section:
         rest = {d: k for d, k in where.items() if d != "maintenance"}
         cells = [labels(ds, "maintenance")[m], _name(ds, rest)]
         cells.append(_bounds_text(ds, "baseline", rest) if has_base else "–")
+        cells.append(_interval_text(ds, "baseline", rest))
         cells.append(_bounds_text(ds, "whatif", where))
+        cells.append(_interval_text(ds, "whatif", where))
         if has_base:
             before = float(ds["baseline_mean"].isel(rest).values)
             change = (
@@ -194,7 +229,15 @@ def _whatif(ds, dpi) -> Section:
         else:
             cells.append("–")
         rows.append(cells)
-    heads = ("maintenance", "point, statistic", f"before [{unit}]", f"after [{unit}]", "change [%]")
+    heads = (
+        "maintenance",
+        "point, statistic",
+        f"before [{unit}]",
+        f"before: CI of the mean [{unit}]",
+        f"after [{unit}]",
+        f"after: CI of the mean [{unit}]",
+        "change of the mean [%]",
+    )
     parts = []
     if "maintenance_description" in ds.variables:
         described = [
@@ -218,8 +261,8 @@ def _whatif(ds, dpi) -> Section:
         table(
             heads,
             rows,
-            caption="Expected value [bounds] before and after.",
-            numeric=(False, False, True, True, True),
+            caption=_interval_caption(ds),
+            numeric=(False, False, True, True, True, True, True),
         )
     )
     return Section(
@@ -268,7 +311,8 @@ def _whatif_chart(ds, dpi):
     axes.flat[0].legend()
     return embed(
         figure,
-        "Predicted acceleration before and after each maintenance option (error bars: bounds).",
+        "Predicted acceleration before and after each maintenance option (bars: mean over the "
+        "gains; error bars: 5 % to 95 % over the gains).",
         dpi=dpi,
     )
 
@@ -334,10 +378,13 @@ def _recommendation(ds, dpi) -> Section:
     meets = ds.attrs.get("recommendation_meets_requirement")
     launches = ds.attrs.get("recommendation_launches")
     edges = _edges(ds) if "segment" in ds.sizes else None
+    proven = ds.attrs.get("recommendation_proven")
     verdict = {
         1: "brings every point below its allowable level with the required probability",
         0: "is the best achievable: no set of segments meets the requirement",
     }
+    if proven is not None and not int(proven):
+        verdict[0] = "is the best found within the search budget; it does not meet the requirement"
     text = f"Maintain {len(segments)} segment{'s' if len(segments) != 1 else ''}"
     if meets is not None:
         text += f"; this {verdict[int(bool(meets))]}"
@@ -345,6 +392,8 @@ def _recommendation(ds, dpi) -> Section:
     if launches is not None:
         text += f" The search took {number(launches)} launches."
     parts = [element("p", element("strong", text))]
+    if proven is not None:
+        parts.append(element("p", _search_text(ds, int(proven), bool(meets))))
     span = (
         (lambda s: f"{number(edges[s])}–{number(edges[s + 1])}")
         if edges is not None and "segment_start" in ds.variables
@@ -381,6 +430,26 @@ def _recommendation(ds, dpi) -> Section:
         figures = 1
     shown = [n for n in VARIABLES["recommendation"] if n in ds]
     return Section("recommendation", "Recommendation", join(parts), figures, frozenset(shown))
+
+
+def _search_text(ds, proven: int, meets: bool) -> str:
+    """How sure the recommendation is: proven minimal, or the best within the budget."""
+    subsets = ds.attrs.get("recommendation_subsets")
+    budget = ds.attrs.get("recommendation_budget")
+    cost = f"{number(subsets)} subsets evaluated from the launches' basis" if subsets else ""
+    if proven:
+        what = "no smaller set meets it" if meets else "no set within the size limit comes closer"
+        text = f"Exact search: proven ({what}; {cost})." if cost else f"Proven: {what}."
+    else:
+        limit = f" of {number(budget)} subsets" if budget is not None else ""
+        text = (
+            f"Exact search stopped at its budget{limit}: the best set found, not proven "
+            f"minimal{f' ({cost})' if cost else ''}."
+        )
+    greedy = ds.attrs.get("recommendation_greedy")
+    if greedy:
+        text += f" The greedy choice was: {greedy}."
+    return text
 
 
 def _predicted(ds, prefix, level):

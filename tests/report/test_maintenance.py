@@ -3,14 +3,21 @@
 The Dataset says it is synthetic and the page says so; the dominant segment comes first in every
 output's ranking; the what-if change, the recommendation (not meeting the requirement, with the
 cost of the search) and the margins 20 log10(allowable / predicted upper bound) are the
-Dataset's numbers (to the four significant digits shown: relative 5e-4).
+Dataset's numbers (to the four significant digits shown: relative 5e-4). On a Dataset of the
+study itself (its analysis on a made-up segment basis: no launch) the what-if table shows the
+interval of the mean beside the spread over the gains, and the recommendation says whether the
+exact search proved it.
 """
 
 import math
 
 import numpy as np
+import pytest
 
+from rpvuq.config import load_case
+from rpvuq.report import build_report
 from rpvuq.report.maintenance import TOP_SEGMENTS
+from rpvuq.uq.maintenance import SegmentBasis, analyse_maintenance
 
 
 def _page(report, parse):
@@ -37,9 +44,10 @@ def test_the_dominant_segment_ranks_first_for_every_output(maintenance_ds, domin
 
 def test_whatif_change_is_after_over_before(maintenance_ds, report, parse):
     rows = _page(report, parse).sections["what-if"]["rows"]
-    table = [r for r in rows if len(r) == 5 and r[0] != "maintenance"]
+    table = [r for r in rows if len(r) == 7 and r[0] != "maintenance"]
     assert len(table) == maintenance_ds["whatif_mean"].size
-    for option, point, _, _, change in table:
+    for option, point, _, ci_before, _, ci_after, change in table:
+        assert ci_before == ci_after == "–"  # the synthetic Dataset has no interval of the mean
         location, statistic = point.split(", ")
         sel = {"location": location, "statistic": statistic}
         before = float(maintenance_ds["baseline_mean"].sel(sel))
@@ -73,3 +81,50 @@ def test_margins_are_the_level_over_the_upper_bound_in_db(maintenance_ds, report
 def test_exceedance_states_the_requirement(report, parse):
     text = _page(report, parse).section_text("exceedance")
     assert "probability 0.95 (exceedance at most 0.05)" in text
+
+
+_BASE = (
+    '[case]\nkind = "launch"\nname = "toy"\n[rails]\nkind = "sine"\n[solver]\ntime_step = 5e-4\n'
+)
+_CASE = (
+    '[case]\nkind = "maintenance"\nname = "study"\n[base]\ncase = "base.toml"\n'
+    '[segments]\nlength = 4.0\nrails = ["port_top"]\nvariation = 0.3\n'
+    '[method]\nsamples = 32\nbootstrap = 100\ndraws = 512\ninterval = "bca"\n'
+    '[[whatif]]\nname = "grind 1"\nsegments = ["port_top:1"]\ngain = 0.2\n'
+    "[qualification]\nlevels = { nose = 1.2 }\n"
+)
+
+
+@pytest.fixture(scope="module")
+def study_ds(tmp_path_factory):
+    """The study's own Dataset on a made-up basis of 4 segments (bursts at their own times)."""
+    folder = tmp_path_factory.mktemp("study")
+    (folder / "base.toml").write_text(_BASE)
+    (folder / "m.toml").write_text(_CASE)
+    case = load_case(folder / "m.toml")
+    t = np.linspace(0.0, 1.0, 200)
+    bursts = np.exp(-(((t[None] - (np.arange(4)[:, None] + 0.5) / 4) / 0.1) ** 2))
+    basis = np.array([1.0, 2.0, 0.5, 0.8])[:, None, None] * bursts[:, None, :]
+    fixed = 0.05 * np.ones((1, t.size))
+    segments = [("port_top", k) for k in range(4)]
+    return analyse_maintenance(case, SegmentBasis(segments, fixed, basis, ["nose"]), launches=6)
+
+
+def test_the_whatif_table_shows_the_interval_of_the_mean(study_ds, parse):
+    page = parse(build_report(study_ds, dpi=40))
+    rows = page.sections["what-if"]["rows"]
+    assert "after: CI of the mean [g]" in [r[5] for r in rows if len(r) == 7]
+    row = next(r for r in rows if r[:2] == ["grind 1", "nose, peak"])
+    sel = {"maintenance": "grind 1", "location": "nose", "statistic": "peak"}
+    low, high = (float(study_ds[f"whatif_mean_{s}"].sel(sel)) / 9.80665 for s in ("low", "high"))
+    shown = [float(v) for v in row[5].strip("[]").split(", ")]
+    assert shown == pytest.approx([low, high], rel=5e-4)
+    text = page.section_text("what-if")
+    assert "CI: the 95 % confidence interval of the mean (BCa bootstrap, 100 replicates" in text
+
+
+def test_the_recommendation_says_the_search_proved_it(study_ds, parse):
+    text = parse(build_report(study_ds, dpi=40)).section_text("recommendation")
+    subsets = study_ds.attrs["recommendation_subsets"]
+    assert f"Exact search: proven (no smaller set meets it; {subsets} subsets evaluated" in text
+    assert "The search took 6 launches." in text
