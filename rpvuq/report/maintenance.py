@@ -32,7 +32,8 @@ Recommendation — ``recommended_rail(recommended)`` (str) and ``recommended_seg
 probability; 0: the best achievable), ``recommendation_launches`` (launches the search took),
 optionally ``recommendation_proven`` (1: the exact search ran to its end, the set is minimal;
 0: the best found within ``recommendation_budget``), ``recommendation_subsets`` (subsets
-evaluated), ``recommendation_greedy`` (the greedy choice, text).
+evaluated), ``recommendation_complete_size`` (every set up to that size was searched),
+``recommendation_greedy`` (the greedy choice, text).
 
 Qualification margins — ``allowable_acceleration(location, ...)`` [m/s²] against the upper bound
 (else the mean) of the baseline and of the recommendation: margin = 20 log10(allowable /
@@ -446,6 +447,12 @@ def _search_text(ds, proven: int, meets: bool) -> str:
             f"Exact search stopped at its budget{limit}: the best set found, not proven "
             f"minimal{f' ({cost})' if cost else ''}."
         )
+        complete = ds.attrs.get("recommendation_complete_size")
+        if complete:
+            text += (
+                f" Every set of up to {number(complete)} segment{'s' if complete != 1 else ''}"
+                " was searched: none of them does better."
+            )
     greedy = ds.attrs.get("recommendation_greedy")
     if greedy:
         text += f" The greedy choice was: {greedy}."

@@ -318,6 +318,7 @@ def _search_attrs(case, basis, result) -> dict:
         "recommendation_subsets": int(result.evaluations),
         "recommendation_pruned": int(result.pruned),
         "recommendation_budget": int(case.budget),
+        "recommendation_complete_size": int(result.complete_size),
         "recommendation_value": float(result.value),
         "recommendation_greedy": ", ".join(names) or "none",
     }

@@ -65,6 +65,9 @@ class SearchResult:
         Branches dropped by the bound.
     greedy : tuple of int
         The greedy choice the search started from.
+    complete_size : int
+        Every set of up to this many segments was searched (evaluated or bounded out): none of
+        them beats the answer, whether or not the search is ``proven``.
     """
 
     chosen: tuple[int, ...]
@@ -74,6 +77,7 @@ class SearchResult:
     evaluations: int
     pruned: int
     greedy: tuple[int, ...]
+    complete_size: int = 0
 
 
 def _key(value: float, size: int) -> tuple:
@@ -112,6 +116,21 @@ class _Problem:
     def current(self) -> float:
         self.evaluations += 1
         return self.value_of(np.maximum(self.a.max(axis=-1), -self.a.min(axis=-1)))
+
+    def with_segment(self, k: int) -> float:
+        """f of the current set with segment k ground too, leaving the current response as it
+        is: draws in blocks small enough to stay in cache (one read of the response instead of
+        the write, read and undo of :meth:`step`)."""
+        self.evaluations += 1
+        d = self.a.shape[0]
+        peaks = np.empty(self.a.shape[:2])
+        block = max(1, int(2**18 // max(self.a[0].size, 1)))
+        part = self.basis[k][None]
+        for start in range(0, d, block):
+            stop = min(start + block, d)
+            tmp = self.a[start:stop] - (self.cut * self.gains[start:stop, k])[:, None, None] * part
+            peaks[start:stop] = np.abs(tmp, out=tmp).max(axis=-1)
+        return self.value_of(peaks)
 
     def lower(self, slack) -> float:
         """f of max_t (|a| − slack), slack (L, T): the bound of the module docstring."""
@@ -165,9 +184,7 @@ def _greedy(problem: _Problem, max_segments: int):
         trials = np.full(k_all, np.inf)
         for k in range(k_all):
             if k not in chosen:
-                problem.step(k, 1.0)
-                trials[k] = problem.current()
-                problem.step(k, -1.0)
+                trials[k] = problem.with_segment(k)
         best = int(np.argmin(trials))
         if not trials[best] < current:
             break
@@ -238,9 +255,7 @@ def search_segments(
     best = [_key(g_value, len(greedy)), greedy]
     singles = np.empty(k_all)
     for k in range(k_all):
-        problem.step(k, 1.0)
-        singles[k] = problem.current()
-        problem.step(k, -1.0)
+        singles[k] = problem.with_segment(k)
     order = np.argsort(singles, kind="stable")
     for k in range(k_all):
         if _key(singles[k], 1) < best[0]:
@@ -257,30 +272,32 @@ def search_segments(
                 state["out"] = True
                 return
             k = int(order[i])
+            if remaining == 1:  # a leaf: evaluated without touching the response
+                value = problem.with_segment(k)
+                if _key(value, size) < best[0]:
+                    best[:] = [_key(value, size), (*chosen, k)]
+                continue
             problem.step(k, 1.0)
             chosen.append(k)
-            if remaining == 1:
-                value = problem.current()
-                if _key(value, size) < best[0]:
-                    best[:] = [_key(value, size), tuple(chosen)]
+            low = problem.lower(slack[i + 1, remaining - 1])
+            if _key(max(low, 0.0), size) < best[0]:
+                visit(chosen, i + 1, size)
             else:
-                low = problem.lower(slack[i + 1, remaining - 1])
-                reach = _key(max(low, 0.0), size)
-                if reach < best[0]:
-                    visit(chosen, i + 1, size)
-                else:
-                    state["pruned"] += 1
+                state["pruned"] += 1
             chosen.pop()
             problem.step(k, -1.0)
             if state["out"]:
                 return
 
+    complete = min(1, depth)
     for size in range(2, depth + 1):
         if best[0][0] == 0 and len(best[1]) < size:
-            break  # the incumbent meets and every smaller size has been searched
+            complete = depth  # the incumbent meets: no larger set can beat it
+            break
         visit([], 0, size)
         if state["out"]:
             break
+        complete = size
     chosen = best[1]
     value = problem.value(chosen)  # from scratch: no round-off of the in-place updates
     return SearchResult(
@@ -291,6 +308,7 @@ def search_segments(
         evaluations=problem.evaluations,
         pruned=state["pruned"],
         greedy=tuple(int(k) for k in greedy),
+        complete_size=complete,
     )
 
 

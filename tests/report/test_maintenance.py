@@ -128,3 +128,18 @@ def test_the_recommendation_says_the_search_proved_it(study_ds, parse):
     subsets = study_ds.attrs["recommendation_subsets"]
     assert f"Exact search: proven (no smaller set meets it; {subsets} subsets evaluated" in text
     assert "The search took 6 launches." in text
+
+
+def test_an_unproven_recommendation_says_how_far_the_search_went(study_ds, parse):
+    ds = study_ds.assign_attrs(
+        recommendation_proven=0,
+        recommendation_meets_requirement=0,
+        recommendation_budget=100,
+        recommendation_complete_size=2,
+    )
+    text = parse(build_report(ds, dpi=40)).section_text("recommendation")
+    assert "is the best found within the search budget; it does not meet the requirement" in text
+    assert (
+        "Exact search stopped at its budget of 100 subsets: the best set found, not proven" in text
+    )
+    assert "Every set of up to 2 segments was searched: none of them does better." in text

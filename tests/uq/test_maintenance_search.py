@@ -46,7 +46,7 @@ def test_the_search_finds_the_brute_force_optimum(seed, factor, max_segments):
     args = (response, basis, gains, levels, 0.9, factor, max_segments)
     found = search_segments(*args)
     best, value = brute_force_segments(*args)
-    assert found.proven
+    assert found.proven and found.complete_size == max_segments
     assert _key(found.value, len(found.chosen)) == pytest.approx(_key(value, len(best)), rel=1e-12)
     assert found.meets == (value <= 1.0)
 
@@ -89,6 +89,7 @@ def test_a_budget_stops_the_search_unproven():
     _, _, start = greedy_segments(response, basis, gains, levels, 0.9, 0.0, 12)
     start += 12  # the greedy choice and the 12 single segments come first
     assert not found.proven and found.evaluations == start + 20 + 1  # + the answer, from scratch
+    assert found.complete_size < full.complete_size == 12
     assert _key(found.value, len(found.chosen)) >= _key(full.value, len(full.chosen))
 
 
