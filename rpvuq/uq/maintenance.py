@@ -319,6 +319,7 @@ def _search_attrs(case, basis, result) -> dict:
         "recommendation_pruned": int(result.pruned),
         "recommendation_budget": int(case.budget),
         "recommendation_complete_size": int(result.complete_size),
+        "recommendation_candidates": int(result.candidates),
         "recommendation_value": float(result.value),
         "recommendation_greedy": ", ".join(names) or "none",
     }

@@ -25,6 +25,8 @@ choice nor "more is better" is safe; the search is exact:
   max_t (|a_S| − E_r) per draw, and, the empirical quantile being monotone in each draw, f of
   every completion is at least that bound's f. When the best key a completion could reach is no
   better than the incumbent's, the branch is dropped;
+- segments whose response is zero (a rail no wheel runs on) change nothing and are left out;
+  two sets whose f differ by less than :data:`RTOL` (relative) count as equally good;
 - the incumbent starts from the greedy choice (:func:`greedy_segments`); the search stops at a
   size larger than the incumbent's once the incumbent meets (nothing smaller exists: every
   smaller size was searched), or when ``budget`` subsets (a bound counts as one) have been
@@ -68,6 +70,8 @@ class SearchResult:
     complete_size : int
         Every set of up to this many segments was searched (evaluated or bounded out): none of
         them beats the answer, whether or not the search is ``proven``.
+    candidates : int
+        Segments searched over: those whose response is not zero.
     """
 
     chosen: tuple[int, ...]
@@ -78,10 +82,27 @@ class SearchResult:
     pruned: int
     greedy: tuple[int, ...]
     complete_size: int = 0
+    candidates: int = 0
 
 
-def _key(value: float, size: int) -> tuple:
-    return (0, size, value) if value <= 1.0 else (1, value, size)
+#: Relative difference of f below which two sets count as equally good (then the smaller one
+#: wins): far above the round-off of the in-place updates (~1e-15), far below any margin that
+#: matters. Segments that change no response (a rail without wheels on it) so never enter.
+RTOL = 1e-9
+#: A segment whose largest |a_k| is at most NULL times the largest segment's is left out.
+NULL = 1e-12
+
+
+def better(value: float, size: int, than_value: float, than_size: int) -> bool:
+    """Whether (f, size) beats (than_f, than_size) in the order of the module docstring."""
+    meets, than_meets = value <= 1.0, than_value <= 1.0
+    if meets != than_meets:
+        return meets
+    lower = value < than_value * (1.0 - RTOL)
+    tied = not lower and value <= than_value * (1.0 + RTOL)
+    if meets:
+        return size < than_size or (size == than_size and lower)
+    return lower or (tied and size < than_size)
 
 
 class _Problem:
@@ -176,17 +197,18 @@ def greedy_segments(response, basis, gains, levels, probability, factor, max_seg
     return _greedy(problem, max_segments)
 
 
-def _greedy(problem: _Problem, max_segments: int):
+def _greedy(problem: _Problem, max_segments: int, candidates=None):
     chosen: list[int] = []
     current = problem.current()
     k_all = problem.basis.shape[0]
-    while current > 1.0 and len(chosen) < min(max_segments, k_all):
+    candidates = range(k_all) if candidates is None else [int(k) for k in candidates]
+    while current > 1.0 and len(chosen) < min(max_segments, len(candidates)):
         trials = np.full(k_all, np.inf)
-        for k in range(k_all):
+        for k in candidates:
             if k not in chosen:
                 trials[k] = problem.with_segment(k)
         best = int(np.argmin(trials))
-        if not trials[best] < current:
+        if not trials[best] < current * (1.0 - RTOL):
             break
         chosen.append(best)
         problem.step(best, 1.0)
@@ -249,17 +271,21 @@ def search_segments(
     """
     _check(response, basis, gains, levels, probability, factor, max_segments, budget)
     problem = _Problem(response, basis, gains, levels, probability, factor)
-    k_all = problem.basis.shape[0]
+    size_of = np.abs(problem.basis).max(axis=(1, 2))
+    active = np.flatnonzero(size_of > NULL * size_of.max()) if size_of.size else size_of
+    k_all = active.size  # candidates
     depth = min(int(max_segments), k_all)
-    greedy, g_value, _ = _greedy(problem, depth)
-    best = [_key(g_value, len(greedy)), greedy]
-    singles = np.empty(k_all)
-    for k in range(k_all):
-        singles[k] = problem.with_segment(k)
-    order = np.argsort(singles, kind="stable")
-    for k in range(k_all):
-        if _key(singles[k], 1) < best[0]:
-            best[:] = [_key(singles[k], 1), (int(k),)]
+    greedy, g_value, _ = _greedy(problem, depth, active)
+    best = [g_value, greedy]
+
+    def improves(value, size):
+        return better(value, size, best[0], len(best[1]))
+
+    singles = np.array([problem.with_segment(int(k)) for k in active])
+    order = active[np.argsort(singles, kind="stable")]
+    for k, value in zip(active, singles, strict=True):
+        if improves(value, 1):
+            best[:] = [value, (int(k),)]
     slack = _slack(problem, order, depth)
     state = {"pruned": 0, "out": False}
     stop = problem.evaluations + int(budget)
@@ -274,13 +300,13 @@ def search_segments(
             k = int(order[i])
             if remaining == 1:  # a leaf: evaluated without touching the response
                 value = problem.with_segment(k)
-                if _key(value, size) < best[0]:
-                    best[:] = [_key(value, size), (*chosen, k)]
+                if improves(value, size):
+                    best[:] = [value, (*chosen, k)]
                 continue
             problem.step(k, 1.0)
             chosen.append(k)
             low = problem.lower(slack[i + 1, remaining - 1])
-            if _key(max(low, 0.0), size) < best[0]:
+            if improves(max(low, 0.0), size):
                 visit(chosen, i + 1, size)
             else:
                 state["pruned"] += 1
@@ -291,13 +317,15 @@ def search_segments(
 
     complete = min(1, depth)
     for size in range(2, depth + 1):
-        if best[0][0] == 0 and len(best[1]) < size:
+        if best[0] <= 1.0 and len(best[1]) < size:
             complete = depth  # the incumbent meets: no larger set can beat it
             break
         visit([], 0, size)
         if state["out"]:
             break
         complete = size
+    if not state["out"]:
+        complete = int(max_segments)  # sets with null segments add size and change nothing
     chosen = best[1]
     value = problem.value(chosen)  # from scratch: no round-off of the in-place updates
     return SearchResult(
@@ -309,6 +337,7 @@ def search_segments(
         pruned=state["pruned"],
         greedy=tuple(int(k) for k in greedy),
         complete_size=complete,
+        candidates=int(k_all),
     )
 
 
@@ -320,10 +349,10 @@ def brute_force_segments(response, basis, gains, levels, probability, factor, ma
     _check(response, basis, gains, levels, probability, factor, max_segments, 1)
     problem = _Problem(response, basis, gains, levels, probability, factor)
     k_all = problem.basis.shape[0]
-    best_key, best = _key(problem.value(()), 0), ()
+    best_value, best = problem.value(()), ()
     for size in range(1, min(max_segments, k_all) + 1):
         for chosen in itertools.combinations(range(k_all), size):
-            key = _key(problem.value(chosen), size)
-            if key < best_key:
-                best_key, best = key, chosen
+            value = problem.value(chosen)
+            if better(value, size, best_value, len(best)):
+                best_value, best = value, chosen
     return best, problem.value(best)

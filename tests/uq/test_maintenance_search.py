@@ -101,3 +101,17 @@ def test_bad_arguments_are_refused():
         search_segments(response, basis, gains, levels, 1.0, 0.3, 2)
     with pytest.raises(ConfigError, match="levels"):
         search_segments(response, basis, gains, -levels, 0.9, 0.3, 2)
+
+
+def test_segments_that_change_nothing_are_never_chosen():
+    """Rails no wheel runs on have a zero basis: the hand-made case with three such segments
+    added gives the same answer, searched over the three that act; a round-off-sized change of
+    f never counts as progress (the greedy choice stops where it stopped)."""
+    basis = np.array([[[3.0, 3.0]], [[4.0, 0.0]], [[0.0, 4.0]]])
+    padded = np.concatenate([basis, np.zeros((3, 1, 2))])
+    response = basis.sum(axis=0)[None]
+    args = (response, padded, np.ones((1, 6)), np.array([3.5]), 0.5, 0.0, 6)
+    found = search_segments(*args)
+    assert sorted(found.chosen) == [1, 2] and found.candidates == 3 and found.proven
+    assert found.complete_size == 6 and found.greedy == (0,)
+    assert greedy_segments(*args)[0] == (0,)
