@@ -1,9 +1,11 @@
-"""The figures of README.md from a maintenance result file.
+"""The figures of README.md from a maintenance result file, and the summary lines of
+maintenance.txt that ``rpvuq run`` does not print.
 
     rpvuq run maintenance -o maintenance.nc
     python experiments/maintenance/figures.py maintenance.nc
 
-writes, beside this script:
+prints the search's cost and each point's peak and exceedance before and after, and writes,
+beside this script:
 
 - ``segment_importance.png``: the total-effect index ST of each segment's unevenness for the
   peak acceleration, one panel per rail along the launcher, one bar per sensor point, error
@@ -44,6 +46,17 @@ def segment_importance(ds, path: Path) -> None:
             err = np.clip(np.vstack([value - low[r, :, j], high[r, :, j] - value]), 0, None)
             offset = (j - (len(locations) - 1) / 2) * width
             ax.bar(centre + offset, value, width, yerr=err, label=location, color=f"C{j}")
+        if np.nanmax(np.abs(st.values[r])) < 1e-6:
+            ax.text(
+                0.5,
+                0.5,
+                "no wheel runs on this rail in the base launch: every ST is 0",
+                transform=ax.transAxes,
+                ha="center",
+                va="center",
+                fontsize=8,
+                color="0.4",
+            )
         ax.set_ylabel(rail.replace("_", "\n"), rotation=0, ha="right", va="center", fontsize=8)
         ax.set_ylim(0, 1.05)
         ax.set_yticks([0, 0.5, 1])
@@ -111,9 +124,41 @@ def whatif(ds, path: Path) -> None:
     plt.close(fig)
 
 
+def summary(ds) -> list[str]:
+    """Lines: the search, then per point with a level and per option the peak's mean, its
+    confidence interval and 5-95 % spread, and P(peak > level)."""
+    a = ds.attrs
+    proof = "proven minimal" if a.get("recommendation_proven") else "best within the budget"
+    lines = [
+        f"search: {proof}; {a['recommendation_subsets']} subsets evaluated "
+        f"({a['recommendation_pruned']} branches pruned) over {a['recommendation_candidates']} "
+        f"candidate segments, sizes up to {a['recommendation_complete_size']} complete, "
+        f"budget {a['recommendation_budget']}; f = {a['recommendation_value']:.3f}; "
+        f"greedy choice: {a['recommendation_greedy']}"
+    ]
+    level = ds["allowable_acceleration"]
+    for point in [
+        str(p) for p, v in zip(ds["location"].values, level.values, strict=True) if v == v
+    ]:
+        lines.append(f"{point}: level {float(level.sel(location=point)):.2f} m/s^2 (peak)")
+        for label, prefix, sel in _series(ds):
+            where = {"location": point, "statistic": "peak", **sel}
+            v = {s: float(ds[f"{prefix}_{s}"].sel(where)) for s in _STATS}
+            p = _exceedance(ds, prefix, sel, point)
+            lines.append(
+                f"  {label}: mean {v['mean']:.2f} [CI {v['mean_low']:.2f}, {v['mean_high']:.2f}]"
+                f" 5-95 % {v['low']:.2f}-{v['high']:.2f} m/s^2; P(exceed) {p:.3f}"
+            )
+    return lines
+
+
+_STATS = ("mean", "mean_low", "mean_high", "low", "high")
+
+
 def main(argv=None) -> None:
     args = sys.argv[1:] if argv is None else argv
     ds = read_dataset(args[0] if args else "maintenance.nc")
+    print("\n".join(summary(ds)))
     segment_importance(ds, HERE / "segment_importance.png")
     whatif(ds, HERE / "whatif.png")
 
