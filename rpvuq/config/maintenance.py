@@ -156,10 +156,12 @@ class MaintenanceCase(Case):
         info = read_top_level(cls, data, allow_external_files)
         base_dir = Path(base_dir)
         base, base_file = read_base_case(data, base_dir, info)
-        if base.contact.scenario == "unilateral":
+        if base.contact.scenario != "running_only" and base.contact.method != "large_mass":
             raise ConfigError(
-                "base.case: contact.scenario = 'unilateral' is not accepted: the segment basis "
-                "needs a response linear in the rails (a bilateral scenario)"
+                f"base.case: contact.scenario = {_show(base.contact.scenario)} is not accepted "
+                "with spring contact: the segment basis needs a response linear in the rails, "
+                "and the up-stops' clearance and the unilateral wheels make it piecewise linear; "
+                "accepted: 'running_only' (or contact.method = 'large_mass')"
             )
         if not base.sources.track_unevenness.enabled or base.rails.kind == "smooth":
             raise ConfigError(

@@ -133,9 +133,10 @@ def test_bad_maintenance_cases_are_refused(tmp_path):
         _case(tmp_path, '[[whatif]]\nname = "x"\nsegments = ["port_top:99"]\n')
     with pytest.raises(ConfigError, match=r"qualification\.levels\.wing: not a sensor point"):
         _case(tmp_path, "[qualification]\nlevels = { wing = 3.0 }\n")
-    uni = BASE.replace("[contact]\n", '[contact]\nscenario = "unilateral"\n')
-    (tmp_path / "uni.toml").write_text(uni)
-    with pytest.raises(ConfigError, match="needs a response linear in the rails"):
-        _case(tmp_path).with_values({"base.case": str(tmp_path / "uni.toml")})
+    for scenario in ("unilateral", "running_and_upstop", "all_wheels"):  # piecewise linear
+        uni = BASE.replace("[contact]\n", f'[contact]\nscenario = "{scenario}"\n')
+        (tmp_path / "uni.toml").write_text(uni)
+        with pytest.raises(ConfigError, match=f"'{scenario}'.*needs a response linear"):
+            _case(tmp_path).with_values({"base.case": str(tmp_path / "uni.toml")})
     with pytest.raises(ConfigError, match=r"segments\.length = 0\.1 is out of range"):
         _case(tmp_path, segments="length = 0.1")
