@@ -500,7 +500,9 @@ class LaunchCase(Case):
                    enabled and the source's parameters (:mod:`rpvuq.config.launch_sources`)
         [analysis] band_hz = 500 [Hz] (0-500 Hz, every source), max_frequency_hz = 2 band_hz,
                    peak_method = "der_kiureghian", srs_q = 10, srs_low_hz = 5 [Hz],
-                   qualification_srs = CSV file (optional)
+                   qualification_srs = CSV file (optional); psd_window = 0.2 [s] (or the
+                   clock, if shorter; >= 10 / band_hz), psd_overlap in [0, 0.9] = 0.5,
+                   qualification_psd = CSV file (optional)
         [solver]   time_step in (0, 0.002] [s] (required); vehicle_modes, launcher_modes in
                    [1, 500] or vehicle_max_frequency, launcher_max_frequency in (0, 5000] [Hz]
                    (default 500 / 200 Hz, at most 60 / 40 modes); coupling = "iterative" |

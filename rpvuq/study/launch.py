@@ -68,7 +68,11 @@ at wheels not in contact], ``wheel_load_rigid``, ``static_wheel_load(wheel)``,
 largest), ``contact_active(wheel, time)`` (1/0), ``carrying(wheel)``, ``wheel_position``,
 ``rail_acceleration`` (D²R/Dt² = a R' + v² R'') and ``feedback_acceleration`` (D²Y/Dt² = Y_tt +
 2v Y_xt + v² Y_xx + a Y_x) [m/s²], ``coupling_residual(iteration)``, ``relaxation(iteration)``,
-``x``, ``v``, ``a``. Attributes: the events ``firing``, ``first_motion``, ``brake_contact``,
+``x``, ``v``, ``a``; what equipment is qualified against (:mod:`rpvuq.study.launch_srs`):
+``srs(source, location, frequency)`` and ``combined_srs`` (maximax, Q = ``analysis.srs_q``),
+``maximax_psd(source, location, psd_frequency)`` and ``combined_maximax_psd`` (sliding windows of
+``analysis.psd_window``), with margins against the case's qualification spectra. Attributes:
+the events ``firing``, ``first_motion``, ``brake_contact``,
 ``release``, ``burn_end``, ``vsi_start`` [s], the band ``band_low_hz``/``band_hz`` and
 ``mode_cutoff_hz``, case name and kind, scenario, coupling, converged (1/0), iterations,
 time_step, the VSI run's duration [s] and n_steps, modes per body, exit velocity, and the
@@ -76,7 +80,8 @@ contact: ``contact_method`` with ``contact_stiffness`` (springs) or ``contact_ma
 (large_mass).
 
 :func:`run_scenario_study` runs one case over several contact scenarios and adds the envelope
-(the maximum over scenarios of the peak |acceleration|, as the source study did).
+(the maximum over scenarios of the peak |acceleration|, as the source study did); the
+``sweep`` case kind does the same from a file (:mod:`rpvuq.study.sweep`).
 """
 
 import functools

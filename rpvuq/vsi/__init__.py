@@ -17,6 +17,7 @@ from rpvuq.vsi.discretisation import (
 from rpvuq.vsi.iterative import aitken_factor, solve_iterative
 from rpvuq.vsi.monolithic import CoupledSystem, solve_monolithic
 from rpvuq.vsi.motion import MotionProfile
+from rpvuq.vsi.moving_force import MovingForceResponse, moving_force_response
 from rpvuq.vsi.profile import UnevennessProfile, profile_derivatives
 from rpvuq.vsi.response import IterationHistory, MovingLoadResponse
 from rpvuq.vsi.vehicles import (
@@ -46,6 +47,9 @@ __all__ = [  # noqa: RUF022 - grouped by topic, sorted within each group
     "ContactRows",
     "finite_element_discretisation",
     "modal_discretisation",
+    # a constant force crossing a beam, exactly on its modes
+    "MovingForceResponse",
+    "moving_force_response",
     # coupled solvers and their results
     "CoupledSystem",
     "IterationHistory",
