@@ -277,20 +277,19 @@ def _maximax_variables(case, clock, stacked, combined):
     f = both.frequency_hz
     keep = (f > 0) & (f <= min(clock.band_hz, 0.5 / clock.dt) * (1.0 + 1e-12))
     f, psd = f[keep], both.psd[..., keep]
-    window = f"{both.window_duration:g} s windows, {both.n_windows}, overlap >= {a.psd_overlap:g}"
     unit = "(m/s^2)^2/Hz"
     data = {
         "maximax_psd": _var(
             ("source", "location", "psd_frequency"),
             psd[:-1],
             unit,
-            f"maximax PSD of z acceleration ({window}, Hann)",
+            "maximax PSD of z acceleration (sliding Hann windows: attrs psd_*)",
         ),
         "combined_maximax_psd": _var(
             ("location", "psd_frequency"),
             psd[-1],
             unit,
-            f"maximax PSD of the combined z acceleration ({window}, Hann)",
+            "maximax PSD of the combined z acceleration (sliding Hann windows: attrs psd_*)",
         ),
     }
     if a.qualification_psd is not None:

@@ -108,6 +108,14 @@ def sweep(case, values: Mapping[str, Sequence]) -> xr.Dataset:
     stacked = xr.combine_nested(
         nested.tolist(), concat_dim=dims, join="outer", combine_attrs="drop_conflicts"
     )
+    first = runs[0]
+    for name, variable in stacked.data_vars.items():
+        if name in first and not {"units", "long_name"} <= set(variable.attrs):
+            # the runs described it differently (e.g. a count in its long_name): keep the
+            # first run's words and say so; each run's own attributes are in run_attrs
+            kept = dict(first[name].attrs)
+            kept["long_name"] = f"{kept.get('long_name', name)} (first run's description)"
+            variable.attrs.update(kept)
     for dim, key in zip(dims, keys, strict=True):
         stacked[dim].attrs.update({"case_key": key, "long_name": f"swept {key}"})
     return stacked.assign_attrs(provenance(case))

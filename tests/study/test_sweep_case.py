@@ -157,3 +157,25 @@ def test_envelope_is_the_maximum_over_the_swept_dimension(values):
             row = ["a", "b", "c"].index(which[index])
             assert values[(row, *index)] == expected[index]
     assert env["peak_acceleration_envelope"].attrs["units"] == "m/s^2"
+
+
+def test_a_variable_the_runs_describe_differently_keeps_units_and_a_name(tmp_path, monkeypatch):
+    """Run-specific words in a long_name (a window count) must not leave the stacked variable
+    without units or long_name (the Dataset conventions, checked when it is written)."""
+    from rpvuq.study import STUDIES, Study, study_of
+
+    def run(case):
+        speed = case.motion.speed
+        return xr.Dataset(
+            {"y": ((), speed, {"units": "m", "long_name": f"deflection at {speed:g} m/s"})}
+        )
+
+    kind = "beam_moving_load"
+    monkeypatch.setitem(STUDIES, kind, Study(run=run, modes=study_of(kind).modes))
+    base = load_case(BEAM_CASE)
+    from rpvuq.study.sweep import sweep
+
+    ds = sweep(base, {"motion.speed": [40.0, 50.0]})
+    assert ds["y"].attrs["units"] == "m"
+    assert ds["y"].attrs["long_name"] == "deflection at 40 m/s (first run's description)"
+    np.testing.assert_array_equal(ds["y"].values, [40.0, 50.0])
