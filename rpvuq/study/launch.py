@@ -269,12 +269,27 @@ def _check_coverage(rails, path):
 
 
 def check_launch(case) -> None:
-    """Every check of a launch case that needs the models and data files but no solve: the
-    model files load, the run fits the launcher with the vehicle's wheel span, the rail files
-    read and cover the launcher (what ``rpvuq check`` runs)."""
-    vehicle, _ = launch_bodies(case)
-    launch_motion(case, vehicle)
-    launch_rails(case)
+    """Every check of a launch case that needs the models and data files but no launch solve
+    (what ``rpvuq check`` runs): the model files load, the run fits the launcher with the
+    vehicle's wheel span, the rail files read and cover the launcher, the time step meets the
+    accuracy rule of the retained modes and the shortest rail wave (the modes are computed for
+    it), and the clock is long enough for ``analysis.psd_window``."""
+    vehicle, launcher = launch_bodies(case)
+    motion, vsi_duration, run_length, start = launch_motion_and_run(case, vehicle)
+    if any(s in case.sources.names for s in VSI_SOURCES):
+        launch_problem_of_case(case, bodies=(vehicle, launcher))  # modes and the accuracy rule
+    else:
+        launch_rails(case)
+    profile = _thrust_profile(case, motion, vehicle, run_length, start)
+    clock = launch_clock(
+        case.solver.time_step,
+        case.analysis.band_hz,
+        profile,
+        vsi_duration,
+        thrust_driven=isinstance(motion, ThrustProfile),
+        after=case.sources.release.after,
+    )
+    check_psd_window(case.analysis, clock)
 
 
 def launch_rail_positions(case):

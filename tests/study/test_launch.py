@@ -12,7 +12,7 @@ from rpvuq.config import parse_case
 from rpvuq.errors import ConfigError, ConvergenceError
 from rpvuq.io import read_dataset, write_dataset
 from rpvuq.models.body import SENSORS
-from rpvuq.study import launch
+from rpvuq.study import check_case, launch
 from rpvuq.vsi import launch_coupling as lc
 from rpvuq.vsi.toy_bodies import toy_launcher, toy_vehicle
 
@@ -244,6 +244,10 @@ def test_time_step_accuracy_rule_is_checked_naming_the_key():
     1/(10 * 71 Hz) = 1.4 ms, 3 m waves (13 Hz) 1/(10 * 13 Hz) = 7.5 ms."""
     with pytest.raises(ConfigError, match=r"solver\.time_step = 0\.001 s.*<= 0\.0005 s"):
         launch.run_launch(_case(rails={"kind": "measured"}, solver={"time_step": 1e-3}))
+    # rpvuq check runs the same rule (what check passes, run does not refuse for input)
+    with pytest.raises(ConfigError, match=r"solver\.time_step = 0\.001 s.*<= 0\.0005 s"):
+        check_case(_case(rails={"kind": "measured"}, solver={"time_step": 1e-3}))
+    check_case(_case(rails={"kind": "measured"}, solver={"time_step": 5e-4}))
     veh = lc.vehicle_modal(toy_vehicle(), "running_only", stiffness=2e7, n_modes=10)
     lau = lc.launcher_modal(toy_launcher(), n_modes=6)
     f_max = float(veh.frequency_hz.max())
