@@ -21,7 +21,9 @@ print one line ``rpvuq: error: ...`` on stderr, without a traceback.
 """
 
 import argparse
+import contextlib
 import itertools
+import logging
 import signal
 import sys
 import time
@@ -378,7 +380,8 @@ def _cmd_run(args) -> int:
     say = _stage_printer(args.quiet)
     say(f"running {case.summary()}")
     started = time.monotonic()
-    ds = run_case(case)
+    with _progress(say):
+        ds = run_case(case)
     say(f"solved in {time.monotonic() - started:.1f} s; writing {output}")
     _write(ds, output, args.overwrite)
     simulated = ""
@@ -400,6 +403,26 @@ def _stage_printer(quiet: bool):
     if quiet or not sys.stderr.isatty():
         return lambda text: None
     return lambda text: print(f"{_PROG}: {text}", file=sys.stderr, flush=True)
+
+
+@contextlib.contextmanager
+def _progress(say):
+    """Within the block, the studies' progress messages (the ``rpvuq`` logger at INFO: set-up
+    stages, sweep runs, ensemble batches) go to ``say``."""
+
+    class Say(logging.Handler):
+        def emit(self, record):
+            say(record.getMessage())
+
+    logger = logging.getLogger("rpvuq")
+    handler, level = Say(logging.INFO), logger.level
+    logger.addHandler(handler)
+    logger.setLevel(logging.INFO)
+    try:
+        yield
+    finally:
+        logger.removeHandler(handler)
+        logger.setLevel(level)
 
 
 _EXTERNAL_HELP = (

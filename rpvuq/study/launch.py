@@ -85,6 +85,7 @@ contact: ``contact_method`` with ``contact_stiffness`` (springs) or ``contact_ma
 """
 
 import functools
+import logging
 import math
 import time
 
@@ -104,6 +105,9 @@ from rpvuq.study.launch_srs import check_psd_window
 from rpvuq.study.registry import register_study
 from rpvuq.vsi import launch_coupling as lc
 from rpvuq.vsi.scenarios import upstop_law
+
+#: Progress of long set-ups (the command line shows it on a terminal).
+_log = logging.getLogger(__name__)
 
 __all__ = [
     "launch_bodies",
@@ -536,6 +540,7 @@ def prepare_launch(case, scenario=None) -> LaunchSetup:
         now = time.perf_counter()
         timings[name] = now - tick
         tick = now
+        _log.info("%s: set-up stage %s done (%.1f s)", case.name, name, timings[name])
 
     check_case(case)
     names = case.sources.names

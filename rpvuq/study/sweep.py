@@ -16,6 +16,7 @@ unknown wheel contact: run every scenario, keep the maximum). The ``sweep`` case
 
 import itertools
 import json
+import logging
 from collections.abc import Mapping, Sequence
 
 import numpy as np
@@ -32,6 +33,9 @@ from rpvuq.study.registry import (
 )
 
 __all__ = ["ENVELOPE_VARIABLES", "envelope", "sweep", "sweep_dimension"]
+
+#: Progress of a sweep (the command line shows it on a terminal).
+_log = logging.getLogger(__name__)
 
 #: Variables an envelope takes the maximum of (those a run holds): peaks, RMS and spectra.
 ENVELOPE_VARIABLES = (
@@ -92,7 +96,11 @@ def sweep(case, values: Mapping[str, Sequence]) -> xr.Dataset:
         case.with_values(dict(zip(keys, combo, strict=True))) for combo in itertools.product(*grids)
     ]
     runs = []
-    for combo, variant in zip(itertools.product(*grids), variants, strict=True):
+    for number, (combo, variant) in enumerate(
+        zip(itertools.product(*grids), variants, strict=True), start=1
+    ):
+        where = ", ".join(f"{k} = {_label(v)}" for k, v in zip(keys, combo, strict=True))
+        _log.info("%s: sweep run %d of %d (%s)", case.name, number, len(variants), where)
         ds = run_case(variant)
         ds["run_attrs"] = (
             (),

@@ -179,3 +179,53 @@ def test_a_variable_the_runs_describe_differently_keeps_units_and_a_name(tmp_pat
     assert ds["y"].attrs["units"] == "m"
     assert ds["y"].attrs["long_name"] == "deflection at 40 m/s (first run's description)"
     np.testing.assert_array_equal(ds["y"].values, [40.0, 50.0])
+
+
+def test_a_sweep_says_which_run_it_is_on_a_terminal(tmp_path):
+    """On a terminal (a pseudo-terminal here) ``rpvuq run`` shows the sweep's progress on
+    stderr, one line per run; piped, it stays silent."""
+    import os
+    import pty
+    import subprocess
+    import sys
+
+    _write(tmp_path, "beam.toml", BEAM_CASE.read_text())
+    sweep_file = _write(
+        tmp_path,
+        "speeds.toml",
+        '[case]\nkind = "sweep"\nname = "speeds"\n[base]\ncase = "beam.toml"\n'
+        '[values]\n"motion.speed" = [40.0, 50.0]\n',
+    )
+    command = [sys.executable, "-m", "rpvuq", "run", str(sweep_file), "-o"]
+    leader, follower = pty.openpty()
+    try:
+        done = subprocess.run(
+            [*command, str(tmp_path / "a.nc")],
+            stdout=subprocess.PIPE,
+            stderr=follower,
+            timeout=120,
+            check=True,
+        )
+        os.close(follower)
+        follower = None
+        said = b""
+        while True:
+            try:
+                chunk = os.read(leader, 4096)
+            except OSError:  # the terminal is closed once the child has gone
+                break
+            if not chunk:
+                break
+            said += chunk
+    finally:
+        if follower is not None:
+            os.close(follower)
+        os.close(leader)
+    text = said.decode()
+    assert "rpvuq: simply_supported_moving_force: sweep run 1 of 2 (motion.speed = 40.0)" in text
+    assert "sweep run 2 of 2 (motion.speed = 50.0)" in text
+    assert b"wrote" in done.stdout
+    piped = subprocess.run(
+        [*command, str(tmp_path / "b.nc")], capture_output=True, timeout=120, check=True
+    )
+    assert piped.stderr == b""
