@@ -93,7 +93,7 @@ def plot_contact_scenarios(path: Path) -> None:
     for ax in axes[:, 0]:
         ax.set_ylabel("peak |z acceleration| [g]")
     axes.flat[0].legend(fontsize=7)
-    fig.suptitle("Peak z acceleration per source and contact scenario (bar: envelope)")
+    fig.suptitle("Peak z acceleration per source and contact scenario (black line: the envelope)")
     fig.savefig(HERE / "contact_scenarios.png", dpi=110)
     plt.close(fig)
 

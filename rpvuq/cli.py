@@ -216,7 +216,10 @@ def _peak_lines(ds) -> list[str]:
     if "peak_acceleration" in ds and {"source", "location"} <= set(ds["peak_acceleration"].dims):
         lines += _peak_tables(ds["peak_acceleration"], "peak |z acceleration|")
     if "iteration" in ds.sizes:
-        lines.append(f"iterative coupling: {ds.sizes['iteration']} iterations")
+        count = ds.sizes["iteration"]
+        if "coupling_residual" in ds:  # a sweep pads shorter iteration histories with NaN
+            count = int(np.count_nonzero(np.isfinite(ds["coupling_residual"].values)))
+        lines.append(f"iterative coupling: {count} iterations")
     if "segment_ST" in ds:
         st = ds["segment_ST"].sel(statistic="peak")
         for location in ds["location"].values:
