@@ -1,5 +1,6 @@
 """Spectral random vibration: FRFs, PSD propagation, spectral moments, peak factors, realisations,
-inverse input estimation, the stationary random response of modal models and maximax PSDs.
+inverse input estimation, the stationary random response of modal models, maximax PSDs and shock
+response spectra.
 
 PSDs are one-sided, per Hz (unit²/Hz); frequencies are in Hz (``frequency_hz``); spectral
 moments are taken in circular frequency ω = 2πf.
@@ -45,6 +46,7 @@ from rpvuq.spectral.realisation import (
     representable_fraction,
 )
 from rpvuq.spectral.response import RandomResponse, modal_response, stationary_response
+from rpvuq.spectral.srs import shock_response_spectrum, srs_coefficients
 
 __all__ = [  # noqa: RUF022 (grouped by module)
     # FRFs
@@ -96,4 +98,7 @@ __all__ = [  # noqa: RUF022 (grouped by module)
     "MaximaxPSD",
     "maximax_psd",
     "sliding_windows",
+    # shock response spectra
+    "shock_response_spectrum",
+    "srs_coefficients",
 ]

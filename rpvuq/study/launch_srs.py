@@ -1,19 +1,12 @@
 """What equipment is qualified against: the shock response spectra and maximax PSDs of the
 launch histories, and their margins against qualification spectra.
 
-The shock response spectrum (SRS) of a base acceleration history ``a(t)`` at natural frequency
-``f_n`` is the largest absolute acceleration of a single-degree-of-freedom oscillator (damping
-ratio ``ζ = 1/(2Q)``, Q = 10 by default) on that base: maximax, i.e. over the history and the
-free (residual) vibration after it. It is computed with Smallwood's ramp-invariant recursive
-filter (exact for a base acceleration linear between samples; D. O. Smallwood, "An improved
-recursive formula for calculating shock response spectra", Shock and Vibration Bulletin 51,
-1981): with ``E = exp(−ζ ω_n Δt)``, ``K = ω_d Δt``, ``C = E cos K``, ``S = E sin K``,
-``S' = S/K``,
-
-    y[k] = 2C y[k−1] − E² y[k−2] + (1 − S') a[k] + 2(S' − C) a[k−1] + (E² − S') a[k−2].
-
-The residual vibration is taken by running the filter on over zeros for two periods of the
-lowest frequency.
+The shock response spectrum (SRS) of a base acceleration history at natural frequency ``f_n``
+is the largest absolute acceleration of a single-degree-of-freedom oscillator (damping ratio
+``ζ = 1/(2Q)``, Q = 10 by default) on that base, over the history and the free vibration after
+it: :func:`rpvuq.spectral.srs.shock_response_spectrum` (Smallwood's ramp-invariant recursion,
+compiled, vectorised over histories and frequencies), imported here so that the study layer's
+name stays. Its frequencies are :func:`srs_frequencies` (1/12 octaves).
 
 The maximax PSD (:func:`rpvuq.spectral.maximax.maximax_psd`: one periodic-Hann periodogram per
 sliding window of ``analysis.psd_window`` overlapping by ``analysis.psd_overlap``, the largest
@@ -25,11 +18,11 @@ their rows and NaN outside them.
 """
 
 import numpy as np
-from scipy.signal import lfilter
 
 from rpvuq.checks import out_of_range
 from rpvuq.config.launch_sources import PSD_BINS_IN_BAND, PSD_WINDOW_DEFAULT
 from rpvuq.errors import ConfigError
+from rpvuq.spectral.srs import shock_response_spectrum
 
 __all__ = [
     "SRS_OCTAVE_FRACTION",
@@ -56,52 +49,6 @@ def srs_frequencies(low_hz, high_hz, per_octave=SRS_OCTAVE_FRACTION):
     n = int(np.floor(per_octave * np.log2(high_hz / low_hz) + 1e-9)) + 1
     f = low_hz * 2.0 ** (np.arange(n) / per_octave)
     return f if f[-1] >= high_hz * (1.0 - 1e-9) else np.append(f, high_hz)
-
-
-def shock_response_spectrum(acceleration, dt, frequency_hz, q=10.0):
-    """Maximax absolute-acceleration SRS of base acceleration histories.
-
-    Parameters
-    ----------
-    acceleration : array_like, shape (..., n_time)
-        Base acceleration [m/s²] sampled every ``dt``.
-    dt : float
-        Sample interval [s], > 0.
-    frequency_hz : array_like, shape (n_f,)
-        Natural frequencies [Hz], in (0, 1/(8 dt)] (the recursion's accuracy range).
-    q : float
-        Quality factor Q = 1/(2ζ), in [0.5, 1000].
-
-    Returns
-    -------
-    ndarray, shape (..., n_f)
-        [m/s²].
-    """
-    x = np.asarray(acceleration, dtype=float)
-    f = np.atleast_1d(np.asarray(frequency_hz, dtype=float))
-    if not (np.isfinite(dt) and dt > 0):
-        raise ConfigError(f"dt = {dt!r}: expected a number > 0 [s]")
-    if f.ndim != 1 or f.size == 0 or np.any(f <= 0) or np.any(f > 0.125 / dt * (1 + 1e-9)):
-        raise ConfigError(
-            f"frequency_hz: expected frequencies in (0, 1/(8 dt)] = (0, {0.125 / dt:g}] [Hz]"
-        )
-    if not 0.5 <= q <= 1000.0:
-        raise ConfigError(f"q = {q!r} is out of range: expected a number in [0.5, 1000]")
-    zeta = 0.5 / q
-    n_pad = int(np.ceil(2.0 / (f.min() * dt)))
-    padded = np.concatenate([x, np.zeros((*x.shape[:-1], n_pad))], axis=-1)
-    out = np.empty((*x.shape[:-1], f.size))
-    for i, fn in enumerate(f):
-        wn = 2.0 * np.pi * fn
-        wd = wn * np.sqrt(1.0 - zeta**2)
-        e = np.exp(-zeta * wn * dt)
-        k = wd * dt
-        c, s = e * np.cos(k), e * np.sin(k)
-        sp = s / k
-        b = [1.0 - sp, 2.0 * (sp - c), e * e - sp]
-        a = [1.0, -2.0 * c, e * e]
-        out[..., i] = np.abs(lfilter(b, a, padded, axis=-1)).max(axis=-1)
-    return out
 
 
 def qualification_margin_db(srs, qualification):
