@@ -69,7 +69,7 @@ from rpvuq.study.launch_srs import (
     srs_frequencies,
 )
 
-__all__ = ["launch_dataset"]
+__all__ = ["launch_dataset", "source_spectra", "vsi_histories"]
 
 _RANDOM = ("engine", "rocket_exhaust")
 
@@ -82,8 +82,9 @@ def _rms(x):
     return np.sqrt(np.mean(np.square(x), axis=-1))
 
 
-def _vsi_accelerations(setup, response):
-    """The VSI sources' histories on the clock, (n_loc, n_time) each."""
+def vsi_histories(setup, response):
+    """The VSI sources' histories on the clock: {``track_unevenness``, ``launcher_feedback``:
+    ndarray (n_loc, n_time) [m/s²]}, zero outside the VSI run."""
     clock = setup.clock
     out = {}
     for name, values in (
@@ -221,14 +222,71 @@ def _vsi_variables(setup, problem, resp):
     return data, coords, attrs
 
 
-def _srs_variables(case, clock, stacked, combined):
-    """The SRS (maximax, Q of the case) of each source and of the combined history, and the
-    margin against the case's qualification SRS."""
+def _srs_frequencies(case, clock):
+    """The SRS frequencies [Hz]: twelfth octaves from ``analysis.srs_low_hz`` to the band's top
+    (or the recursion's 1/(8 dt))."""
     a = case.analysis
-    top = min(a.band_hz, 0.125 / clock.dt)
-    f = srs_frequencies(a.srs_low_hz, top)
-    per_source = shock_response_spectrum(stacked, clock.dt, f, a.srs_q)
-    whole = shock_response_spectrum(combined, clock.dt, f, a.srs_q)
+    return srs_frequencies(a.srs_low_hz, min(a.band_hz, 0.125 / clock.dt))
+
+
+def _srs_rows(case, clock, x):
+    """The SRS of ``x`` (..., n_time) [m/s²], (..., n_f)."""
+    f = _srs_frequencies(case, clock)
+    return shock_response_spectrum(x, clock.dt, f, case.analysis.srs_q)
+
+
+def _psd_rows(case, clock, x):
+    """(the :class:`~rpvuq.spectral.maximax.MaximaxPSD` of ``x`` (..., n_time), the mask of
+    its bins in (0, band])."""
+    a = case.analysis
+    both = maximax_psd(x, clock.dt, psd_window(a, clock), overlap=a.psd_overlap)
+    f = both.frequency_hz
+    return both, (f > 0) & (f <= min(clock.band_hz, 0.5 / clock.dt) * (1.0 + 1e-12))
+
+
+def source_spectra(case, clock, history):
+    """The SRS and maximax PSD of one source's history as the Dataset has them: what
+    :class:`~rpvuq.study.launch_setup.LaunchSetup` computes once for a source that changes
+    only by its level (both spectra are linear in the history's scale: the SRS by |level|, the
+    PSD by level²).
+
+    Parameters
+    ----------
+    case : LaunchCase
+    clock : LaunchClock
+    history : ndarray, shape (n_loc, n_time)
+        [m/s²] on the clock.
+
+    Returns
+    -------
+    srs : ndarray, shape (n_loc, n_f)
+        [m/s²] at the ``frequency`` coordinate.
+    psd : ndarray, shape (n_loc, n_psd)
+        [(m/s²)²/Hz] at the ``psd_frequency`` coordinate.
+    """
+    srs = _srs_rows(case, clock, history)
+    both, keep = _psd_rows(case, clock, history)
+    return srs, both.psd[..., keep]
+
+
+def _with_known(stacked, combined, known, rows_of):
+    """The rows of the sources (``known[i]`` where given, else computed) and of the combined
+    history, the computed ones in one call of ``rows_of`` (lanes are independent)."""
+    todo = [i for i in range(stacked.shape[0]) if i not in known]
+    rows = rows_of(np.concatenate([stacked[todo], combined[None]]))
+    per_source = np.empty((stacked.shape[0], *rows.shape[1:]))
+    per_source[todo] = rows[:-1]
+    for i, values in known.items():
+        per_source[i] = values
+    return per_source, rows[-1]
+
+
+def _srs_variables(case, clock, stacked, combined, known):
+    """The SRS (maximax, Q of the case) of each source (``known``: {index: SRS} of the sources
+    given) and of the combined history, and the margin against the case's qualification SRS."""
+    a = case.analysis
+    f = _srs_frequencies(case, clock)
+    per_source, whole = _with_known(stacked, combined, known, lambda x: _srs_rows(case, clock, x))
     data = {
         "srs": _var(
             ("source", "location", "frequency"),
@@ -266,17 +324,21 @@ def _srs_variables(case, clock, stacked, combined):
     return data, coords, {"srs_q": float(a.srs_q)}
 
 
-def _maximax_variables(case, clock, stacked, combined):
-    """The maximax PSD of each source and of the combined history on the bins in (0, band],
-    and the margin against the case's qualification PSD."""
+def _maximax_variables(case, clock, stacked, combined, known):
+    """The maximax PSD of each source (``known``: {index: PSD} of the sources given) and of the
+    combined history on the bins in (0, band], and the margin against the case's
+    qualification PSD."""
     a = case.analysis
-    window = psd_window(a, clock)
-    both = maximax_psd(
-        np.concatenate([stacked, combined[None]]), clock.dt, window, overlap=a.psd_overlap
-    )
-    f = both.frequency_hz
-    keep = (f > 0) & (f <= min(clock.band_hz, 0.5 / clock.dt) * (1.0 + 1e-12))
-    f, psd = f[keep], both.psd[..., keep]
+    found = {}
+
+    def rows_of(x):
+        found["both"], found["keep"] = _psd_rows(case, clock, x)
+        return found["both"].psd[..., found["keep"]]
+
+    per_source, whole = _with_known(stacked, combined, known, rows_of)
+    both = found["both"]
+    f = both.frequency_hz[found["keep"]]
+    psd = np.concatenate([per_source, whole[None]])
     window = f"{both.window_duration:g} s windows, {both.n_windows}, overlap >= {a.psd_overlap:g}"
     unit = "(m/s^2)^2/Hz"
     data = {
@@ -329,7 +391,7 @@ def _maximax_variables(case, clock, stacked, combined):
     return data, coords, attrs
 
 
-def launch_dataset(setup, problem, response, histories, levels) -> xr.Dataset:
+def launch_dataset(setup, problem, response, histories, levels, spectra=None) -> xr.Dataset:
     """The Dataset of one launch (module docstring).
 
     Parameters
@@ -341,12 +403,16 @@ def launch_dataset(setup, problem, response, histories, levels) -> xr.Dataset:
         The other sources' histories on the clock (levels applied).
     levels : dict of str to float
         The run's factors per source (for the random sources' RMS and peak).
+    spectra : dict of str to (ndarray, ndarray), optional
+        Per source, its SRS (n_loc, n_f) and maximax PSD (n_loc, n_psd) where they are known
+        already (:func:`source_spectra` of its history, levels applied); the others' and the
+        combined history's are computed.
     """
     case, clock = setup.case, setup.clock
     sources = setup.sources
     acc = dict(histories)
     if response is not None:
-        vsi = _vsi_accelerations(setup, response)
+        vsi = vsi_histories(setup, response)
         acc.update({k: v for k, v in vsi.items() if k in sources})
     stacked = np.stack([acc[s] for s in sources])
     peak = np.abs(stacked).max(-1)
@@ -421,8 +487,10 @@ def launch_dataset(setup, problem, response, histories, levels) -> xr.Dataset:
         coords.update(vsi_coords)
         attrs.update(vsi_attrs)
         coords["wheel"] = ("wheel", np.array(WHEELS), {"long_name": "wheel"})
-    for part in (_srs_variables, _maximax_variables):
-        part_data, part_coords, part_attrs = part(case, clock, stacked, combined)
+    spectra = spectra or {}
+    for j, part in enumerate((_srs_variables, _maximax_variables)):
+        known = {i: spectra[s][j] for i, s in enumerate(sources) if s in spectra}
+        part_data, part_coords, part_attrs = part(case, clock, stacked, combined, known)
         data.update(part_data)
         coords.update(part_coords)
         attrs.update(part_attrs)

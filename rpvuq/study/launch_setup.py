@@ -8,6 +8,14 @@ initial transient and release histories and the random sources' spectra.
 case, or another rail set), the seeded realisations of the random sources, each source times its
 level, and the Dataset (:mod:`rpvuq.study.launch_dataset`). A different exit velocity or source
 parameter is a different case: prepare it again.
+
+What a level does not change is computed once: the initial transient's and the release's
+histories are linear in their level, so their shock response spectra (SRS, × |level|) and
+maximax PSDs (× level²) are computed in the set-up (:attr:`LaunchSetup.spectra`); so are the VSI
+sources' of the case's own run (its rails at level 1, solved once, at the first run that needs
+it). A run computes only the SRS and maximax PSD of the random sources (a seed or level changes
+their realisation) and of the combined history. The results equal those of computing every
+spectrum afresh to round-off (the same lanes of the same kernels; bit for bit at level 1).
 """
 
 from dataclasses import dataclass, field
@@ -19,7 +27,7 @@ from rpvuq.excitation.transient import free_along_x, free_along_x_modes
 from rpvuq.fe.assembly import assemble
 from rpvuq.study import launch_sources as src
 from rpvuq.study.keys import case_keys
-from rpvuq.study.launch_dataset import launch_dataset
+from rpvuq.study.launch_dataset import launch_dataset, source_spectra, vsi_histories
 
 __all__ = ["VSI_SOURCES", "LaunchSetup", "modes_reaching", "prepare_sources"]
 
@@ -61,6 +69,11 @@ class LaunchSetup:
         ``engine`` / ``rocket_exhaust`` :class:`~rpvuq.spectral.response.RandomResponse`.
     kernel_results : dict
         The transient kernels' results (``TransientResponse``, ``ReleaseResponse``).
+    spectra : dict
+        Per source whose history changes only by its level, its SRS (n_loc, n_f) and maximax
+        PSD (n_loc, n_psd) at level 1 (:func:`~rpvuq.study.launch_dataset.source_spectra`):
+        ``initial_transient``, ``release`` (set-up), and the VSI sources of the case's run
+        (filled at the first run on the case's rails).
     timings : dict
         Seconds per stage of the preparation.
     vsi : callable
@@ -89,6 +102,7 @@ class LaunchSetup:
     histories: dict = field(default_factory=dict)
     random: dict = field(default_factory=dict)
     kernel_results: dict = field(default_factory=dict)
+    spectra: dict = field(default_factory=dict)
     timings: dict = field(default_factory=dict)
 
     @property
@@ -118,19 +132,34 @@ class LaunchSetup:
         levels = _check_levels(self.sources, levels)
         seeds = dict(seeds or {})
         problem, response = None, None
+        spectra = {}
         if self.problem is not None:
             problem, response = self.vsi(rails, levels.get("track_unevenness", 1.0))
+            if response is self.kernel_results.get("vsi"):  # the case's own run, kept
+                spectra.update(self._vsi_spectra(response))
         histories = {}
         for name in ("initial_transient", "release"):
             if name in self.histories:
-                histories[name] = levels.get(name, 1.0) * self.histories[name]
+                level = levels.get(name, 1.0)
+                histories[name] = level * self.histories[name]
+                srs, psd = self.spectra[name]
+                spectra[name] = (level * srs, level**2 * psd)
         specs = self.case.sources
         for name, until in (("engine", None), ("rocket_exhaust", self.clock.burn_end)):
             if name in self.random:
                 seed = seeds.get(name, getattr(specs, name).seed)
                 history = src.random_history(self.random[name], self.clock, seed, until=until)
                 histories[name] = levels.get(name, 1.0) * history
-        return launch_dataset(self, problem, response, histories, levels)
+        return launch_dataset(self, problem, response, histories, levels, spectra)
+
+    def _vsi_spectra(self, response):
+        """The VSI sources' spectra of the case's own run (computed at the first call)."""
+        names = [s for s in VSI_SOURCES if s in self.sources]
+        if any(s not in self.spectra for s in names):
+            vsi = vsi_histories(self, response)
+            for name in names:
+                self.spectra[name] = source_spectra(self.case, self.clock, vsi[name])
+        return {name: self.spectra[name] for name in names}
 
 
 def modes_reaching(modes, cutoff_hz, n_free):
@@ -237,6 +266,7 @@ def prepare_sources(setup, free_body=None, stage=None):
             history, result = src.initial_transient_history(setup, specs.initial_transient)
             setup.histories["initial_transient"] = history
             setup.kernel_results["initial_transient"] = result
+            setup.spectra["initial_transient"] = source_spectra(case, clock, history)
             stage("initial_transient")
         if "release" in others:
             setup.free_body = free_body
@@ -254,6 +284,7 @@ def prepare_sources(setup, free_body=None, stage=None):
             history, result = src.release_history(setup, specs.release)
             setup.histories["release"] = history
             setup.kernel_results["release"] = result
+            setup.spectra["release"] = source_spectra(case, clock, history)
             stage("release")
         if "engine" in others:
             setup.random["engine"] = src.engine_random_response(setup, specs.engine, analysis)

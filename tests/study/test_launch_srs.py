@@ -93,3 +93,75 @@ def test_qualification_psd_table_and_its_margin(tmp_path):
     bad.write_text("frequency_hz, psd\n10, 0.01\n20, x\n")
     with pytest.raises(ConfigError, match=r"line 3: expected 'frequency_hz, psd'"):
         load_qualification_psd(bad)
+
+
+@pytest.fixture(scope="module")
+def toy_launch():
+    """A prepared launch with all six sources on the toy bodies (1 ms clock, 100 Hz band)."""
+    import rpvuq.study.launch as module
+    from rpvuq.config import parse_case
+    from rpvuq.constants import SOURCES
+
+    from .toys import toy_model
+
+    every = {name: True for name in SOURCES}
+    every["rocket_exhaust"] = {"correlation": "full"}
+    data = {
+        "case": {"kind": "launch", "name": "toy_all"},
+        "rails": {"kind": "sine", "amplitude": 1e-3, "wavelength": 1.5},
+        "contact": {"stiffness": 2e7},
+        "solver": {"time_step": 1e-3, "vehicle_modes": 10, "launcher_modes": 6, "tolerance": 1e-6},
+        "sources": every,
+        "analysis": {"band_hz": 100.0},
+    }
+    saved = module.load_model
+    module.load_model = toy_model
+    try:
+        with pytest.warns(UserWarning, match="free_basis reaches"):
+            return module.prepare_launch(parse_case(data))
+    finally:
+        module.load_model = saved
+
+
+@pytest.mark.parametrize(
+    "levels",
+    [
+        {},
+        {"initial_transient": 2.0, "release": 0.25, "engine": 3.0},
+        {"initial_transient": 1.7, "release": 0.3, "rocket_exhaust": 0.6},
+        {"initial_transient": 0.0, "track_unevenness": 0.5},
+    ],
+)
+def test_spectra_kept_across_runs_are_those_of_the_runs_histories(toy_launch, levels):
+    """The set-up keeps the SRS and maximax PSD of the sources that change only by their level
+    (the transients; the VSI sources of the case's own run) and scales them; a run's Dataset
+    must hold the spectra of its own histories as computed afresh: bit for bit at level 1 and
+    at levels that are powers of 2 (exact scaling), to round-off otherwise (the SRS bound of
+    tests/spectral/test_srs.py, 8 eps / (ζ ω_min Δt); the PSD: an FFT's round-off,
+    ~eps log2(n) per bin, times 64)."""
+    from rpvuq.spectral import maximax_psd
+
+    setup = toy_launch
+    ds = setup.run(levels=levels, seeds={"engine": 5})
+    assert {"initial_transient", "release"} <= set(setup.spectra)
+    if "track_unevenness" not in levels:
+        assert {"track_unevenness", "launcher_feedback"} <= set(setup.spectra)
+    dt, f, a = setup.clock.dt, ds["frequency"].values, ds.attrs
+    x = ds["acceleration"].values
+    srs = shock_response_spectrum(x, dt, f, a["srs_q"])
+    both = maximax_psd(x, dt, a["psd_window"], overlap=a["psd_overlap"])
+    keep = np.isin(both.frequency_hz, ds["psd_frequency"].values)
+    psd = both.psd[..., keep]
+    srs_tol = 8.0 * np.finfo(float).eps / ((0.5 / a["srs_q"]) * 2 * np.pi * f.min() * dt)
+    psd_tol = 64.0 * np.finfo(float).eps * np.log2(round(a["psd_window"] / dt))
+    for i, name in enumerate(ds["source"].values):
+        level = levels.get(str(name), 1.0)
+        got_srs, got_psd = ds["srs"].values[i], ds["maximax_psd"].values[i]
+        if level == 0.0 or np.log2(level) % 1 == 0:  # exact scaling
+            assert np.array_equal(got_srs, srs[i]), name
+            assert np.array_equal(got_psd, psd[i]), name
+        else:
+            assert np.abs(got_srs - srs[i]).max() <= srs_tol * srs[i].max(), name
+            assert np.abs(got_psd - psd[i]).max() <= psd_tol * psd[i].max(), name
+    whole = shock_response_spectrum(ds["combined_acceleration"].values, dt, f, a["srs_q"])
+    assert np.array_equal(ds["combined_srs"].values, whole)
