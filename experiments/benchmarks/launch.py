@@ -1,4 +1,5 @@
-"""Benchmark: one launch after set-up, and the set-up, by stage, on one core.
+"""Benchmark: one launch after set-up, and the set-up, by stage, on one core (two sources, the VSI
+run alone; and all six sources through the public API).
 
 Runs ``experiments/launch/reference.toml`` (bundled RPV+shuttle and launcher, running wheels on
 the bundled measured rails, 40 m/s, k_c = 5e7 N/m, dt = 0.25 ms) through today's launch path,
@@ -21,9 +22,34 @@ wheel and mode) and the moving loads onto the launcher plus the six feedback ter
 and launcher mode) — times the samples and the passes (the largest iteration count of a window,
 an upper bound), at the measured DGEMM rate.
 
-Six sources: the launch with all six sources (thrust, release, exhaust, engine, ...) is not in
-rpvuq yet; when its case exists it is one more entry of :data:`CASES` and the table gets its
-row (the two-source row is then the issue's "today's path" peer).
+Six sources (:data:`SIX_SOURCES`, the source study's case: track unevenness, launcher feedback,
+initial transient, release, engine, rocket exhaust on one 0.87 s clock, 3,482 samples of
+0.25 ms, six sensor points) through the public API: ``setup = prepare_launch(case)`` (timed, by
+``setup.timings``), ``setup.run()`` once (the case's VSI run, solved once and kept, and the numba
+cache loads), then **one more launch** ``setup.run(levels={"engine": 1.5, "rocket_exhaust":
+1.5}, seeds={"engine": 3})``, the median of the repeats, each interleaved with the **former
+path** in the same run (:func:`former_path`: every source's SRS by ``lfilter`` per frequency
+and every spectrum recomputed each run, as before the SRS kernel), with the stages of a run
+timed (random realisations, SRS, maximax PSD, the rest: Dataset assembly) and the spectra of
+the two paths compared. Estimate: the SRS's flop (:func:`srs_flops`) at the DGEMM rate. The
+full run adds a launch on other rails (track unevenness at level 0.5: the VSI problem rebuilt
+and solved again); ``--quick`` runs one repeat on the case with a fully correlated exhaust
+(its diffuse-field cross-PSDs are the largest stage of the set-up).
+
+What cProfile showed of one more six-source launch (levels and a seed), before the SRS kernel
+(23:45 UTC, load average 2.7–4.2, one core, 0.162 s under the profiler; 0.12–0.17 s per run
+unprofiled, 0.29–0.35 s at the load of the source study's own run): the shock response
+spectrum 0.131 s (``shock_response_spectrum``: 162 ``lfilter`` calls, one per frequency for the
+36 source histories and again for the 6 combined ones, 0.118 s in scipy's C filter), the two
+random realisations 0.016 s (``realise_psd``: the cross-PSD factors ``psd_factor`` 7 ms,
+``eigh`` 4 ms), the maximax PSD 6 ms (FFTs 5 ms), the Dataset 4 ms, the VSI run 0 (kept).
+After (23:51 UTC, load average 4.5–4.8): 0.098 s under the profiler, 0.080–0.089 s per run
+unprofiled; the SRS 12 ms (one compiled pass over the 18 histories still computed: the random
+sources' and the combined; the transients' and the case's VSI sources' spectra are kept from
+the set-up and scaled), and the largest stage is now the random realisations, 0.067 s at that
+load (``psd_factor``'s ``eigh`` of the 6 x 6 cross-PSDs per frequency 18 ms and
+``check_cross_psd`` 13 ms: seed-independent work, redone every run), then the Dataset (xarray)
+15 ms.
 
 Where the set-up goes (the stage timers, full run on the loaded 2-core machine, 0.76 s in all):
 the vehicle's modes and contact statics (``vehicle_modal``) 0.39 s, reading the measured rails
@@ -42,10 +68,12 @@ from common import Row, best_of, flop_rate
 
 ROOT = Path(__file__).resolve().parents[2]
 
-#: (label, case file) of the launches benchmarked; the six-source case is added here.
+#: (label, case file) of the two-source launches benchmarked (the VSI run alone).
 CASES = (
     ("two sources (track unevenness, launcher feedback)", "experiments/launch/reference.toml"),
 )
+#: The six-source launch (the source study's case) run through the public API.
+SIX_SOURCES = "experiments/source_contributions.toml"
 
 
 @contextmanager
@@ -63,13 +91,14 @@ def one_core():
 
 
 @contextmanager
-def stage_timers(stages: dict):
-    """Wrap the study layer's stage functions so that each call adds its seconds to
-    ``stages[name]``; restored on exit."""
+def stage_timers(stages: dict, targets=None):
+    """Wrap the study layer's stage functions (``targets``: {name: (module, attribute)}, by
+    default the two-source set-up's) so that each call adds its seconds to ``stages[name]``;
+    restored on exit."""
     import rpvuq.study.launch as study
 
     lc = study.lc
-    targets = {
+    targets = targets or {
         "models": (study, "load_model"),
         "vehicle modes + contact statics": (lc, "vehicle_modal"),
         "launcher modes": (lc, "launcher_modal"),
@@ -148,7 +177,7 @@ def _launch_rows(label, path, quick):
             met=t_it <= 0.2,
             note=f"IQN-ILS 20 ms windows, {passes} iterations (most in a window); wheel loads "
             f"within {_load_error(res, ref):.1e} of monolithic; first solve {first:.2f} s (numba "
-            "cache load); six-source launch not in rpvuq yet (a CASES entry to add)",
+            "cache load); the VSI run alone (all six sources: the rows below)",
         ),
         Row(
             benchmark=f"launch set-up, {label}",
@@ -175,10 +204,162 @@ def _launch_rows(label, path, quick):
     return rows
 
 
+def lfilter_srs(acceleration, dt, frequency_hz, q=10.0):
+    """The former SRS (the baseline): one ``scipy.signal.lfilter`` per frequency over the
+    record padded with zeros for two periods of the lowest frequency, the maximum of |y|."""
+    from scipy.signal import lfilter
+
+    x = np.asarray(acceleration, dtype=float)
+    f = np.atleast_1d(np.asarray(frequency_hz, dtype=float))
+    zeta = 0.5 / q
+    n_pad = int(np.ceil(2.0 / (f.min() * dt)))
+    padded = np.concatenate([x, np.zeros((*x.shape[:-1], n_pad))], axis=-1)
+    out = np.empty((*x.shape[:-1], f.size))
+    for i, fn in enumerate(f):
+        wn = 2.0 * np.pi * fn
+        e = np.exp(-zeta * wn * dt)
+        k = wn * np.sqrt(1.0 - zeta**2) * dt
+        c, s = e * np.cos(k), e * np.sin(k)
+        sp = s / k
+        b = [1.0 - sp, 2.0 * (sp - c), e * e - sp]
+        out[..., i] = np.abs(lfilter(b, [1.0, -2.0 * c, e * e], padded, axis=-1)).max(axis=-1)
+    return out
+
+
+@contextmanager
+def former_path():
+    """A run as it was before the SRS kernel: every source's SRS and maximax PSD computed each
+    run (nothing kept from the set-up), the SRS by :func:`lfilter_srs`."""
+    import rpvuq.study.launch_dataset as ld
+    import rpvuq.study.launch_setup as ls
+
+    srs, dataset = ld.shock_response_spectrum, ls.launch_dataset
+    ld.shock_response_spectrum = lfilter_srs
+    ls.launch_dataset = lambda *args: dataset(*args[:5])  # without the kept spectra
+    try:
+        yield
+    finally:
+        ld.shock_response_spectrum, ls.launch_dataset = srs, dataset
+
+
+def _run_stages():
+    """The stages of one run, as module attributes to time."""
+    import rpvuq.study.launch as study
+    import rpvuq.study.launch_dataset as ld
+    import rpvuq.study.launch_setup as ls
+
+    return {
+        "random realisations": (ls.src, "random_history"),
+        "SRS": (ld, "shock_response_spectrum"),
+        "maximax PSD": (ld, "maximax_psd"),
+        "VSI rails rebuilt": (study, "rebuild_problem"),
+        "VSI solve": (study, "solve_launch_problem"),
+    }
+
+
+def srs_flops(ds, computed_sources: int) -> float:
+    """Flop of the SRS a run computes: 9 per (history, frequency, sample), the samples with the
+    residual's zeros (two periods of the lowest frequency), for the computed sources and the
+    combined history at every location."""
+    dt = float(ds.attrs["time_step"])
+    f = ds["frequency"].values
+    steps = ds["time"].size + int(np.ceil(2.0 / (f.min() * dt)))
+    return 9.0 * (computed_sources + 1) * ds["location"].size * f.size * steps
+
+
+def _six_source_rows(quick):
+    """One more launch with all six sources from a prepared set-up (levels and a seed), against
+    the former path in the same run; the set-up by stage; in the full run also other rails."""
+    from rpvuq.config import load_case
+    from rpvuq.study.launch import prepare_launch
+
+    case = load_case(ROOT / SIX_SOURCES)
+    if quick:  # the exhaust's diffuse-field cross-PSDs are most of the set-up
+        case = case.with_values({"sources.rocket_exhaust.correlation": "full"})
+    t0 = time.perf_counter()
+    setup = prepare_launch(case)
+    t_setup = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    ds = setup.run()
+    first = time.perf_counter() - t0
+
+    def more():
+        return setup.run(levels={"engine": 1.5, "rocket_exhaust": 1.5}, seeds={"engine": 3})
+
+    repeat = 1 if quick else 7
+    new, old, stages = [], [], {}
+    for _ in range(repeat):  # interleaved, so that both see the same load
+        with stage_timers(stages, _run_stages()):
+            t0 = time.perf_counter()
+            got = more()
+            new.append(time.perf_counter() - t0)
+        with former_path():
+            t0 = time.perf_counter()
+            ref = more()
+            old.append(time.perf_counter() - t0)
+    t_new, t_old = float(np.median(new)), float(np.median(old))
+    diff = max(
+        float(np.abs(got[k] - ref[k]).max() / np.abs(ref[k]).max())
+        for k in ("srs", "combined_srs", "maximax_psd", "combined_maximax_psd")
+    )
+    breakdown = ", ".join(f"{k} {1e3 * v / repeat:.1f}" for k, v in stages.items() if v)
+    rest = 1e3 * (t_new - sum(stages.values()) / repeat)
+    computed = sum(1 for s in setup.sources if s not in setup.spectra)
+    size = (
+        f"{len(setup.sources)} sources x {ds['location'].size} locations x {ds['time'].size} "
+        f"samples, SRS at {ds['frequency'].size} frequencies"
+        + (" (quick: exhaust fully correlated)" if quick else "")
+    )
+    label = "all six sources"
+    rows = [
+        Row(
+            benchmark=f"one more launch after set-up, {label} (levels, a seed)",
+            size=size,
+            rpvuq_s=t_new,
+            peer="former path: lfilter SRS of every source each run, same set-up",
+            peer_s=t_old,
+            estimate_s=srs_flops(ds, computed) / flop_rate(),
+            estimate=f"SRS of {computed} sources + combined: 9 flop x lanes x freqs x steps",
+            target="<= 0.2 s, one core",
+            met=t_new <= 0.2,
+            note=f"median of {repeat}, interleaved with the peer; by stage [ms]: {breakdown}, "
+            f"dataset and the rest {rest:.1f}; spectra equal the former path's to {diff:.1e}; "
+            f"first run {first:.2f} s (the case's VSI run, numba cache loads)",
+        ),
+        Row(
+            benchmark=f"launch set-up, {label}",
+            size=size,
+            rpvuq_s=t_setup,
+            peer="—",
+            target="<= 5 s, one core",
+            met=t_setup <= 5.0,
+            note="by stage [s]: " + ", ".join(f"{k} {v:.2f}" for k, v in setup.timings.items()),
+        ),
+    ]
+    if not quick:
+        stages = {}
+        with stage_timers(stages, _run_stages()):
+            t_rails, _ = best_of(lambda: setup.run(levels={"track_unevenness": 0.5}), 1)
+        rows.append(
+            Row(
+                benchmark=f"one more launch after set-up, {label}, other rails (VSI again)",
+                size=size,
+                rpvuq_s=t_rails,
+                peer="—",
+                target="<= 0.2 s, one core",
+                met=t_rails <= 0.2,
+                note="rails at level 0.5; by stage [s]: "
+                + ", ".join(f"{k} {v:.3f}" for k, v in stages.items() if v),
+            )
+        )
+    return rows
+
+
 def run(quick: bool) -> list:
     """Rows of the table (see the module docstring)."""
     rows = []
     with one_core():
         for label, path in CASES:
             rows.extend(_launch_rows(label, path, quick))
+        rows.extend(_six_source_rows(quick))
     return rows
