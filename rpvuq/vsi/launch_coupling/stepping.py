@@ -30,6 +30,7 @@ import numpy as np
 
 from rpvuq.dynamics.modal import step_coefficients
 from rpvuq.errors import ConfigError
+from rpvuq.vsi.launch_coupling.active_set import compiled_available, rail_window
 from rpvuq.vsi.launch_coupling.foh import (
     _damping_reaction_maps,
     _vehicle_foh,
@@ -204,11 +205,15 @@ class _History:
         }
 
 
-def _step_solve(problem: LaunchProblem, state: StepState, j0: int, j1: int, rail=None):
+def _step_solve(
+    problem: LaunchProblem, state: StepState, j0: int, j1: int, rail=None, backend="auto"
+):
     """Advance from sample j0 (``state``) to j1, the contact forces at each new time solved
     implicitly with the current contact state (module docstring). With ``rail`` (r, ṙ for
     samples j0..j1) the vehicle runs alone on that prescribed rail; without it, vehicle and
-    launcher are advanced together (the monolithic exact solve).
+    launcher are advanced together (the monolithic exact solve). ``backend``: ``"numba"`` the
+    prescribed-rail window in one compiled call (:mod:`.active_set`), ``"numpy"`` one step at a
+    time in numpy, ``"auto"`` numba when it is installed (the coupled step is numpy).
 
     Returns
     -------
@@ -224,6 +229,8 @@ def _step_solve(problem: LaunchProblem, state: StepState, j0: int, j1: int, rail
     iface = cache["iface"]
     inverses = cache.setdefault("contact_inverses", {})
     coupled = rail is None
+    if not coupled and (backend == "numba" or (backend == "auto" and compiled_available())):
+        return _rail_window_compiled(problem, iface, state, j0, j1, rail)
     if coupled:
         cl = step_coefficients(problem.launcher.omega, problem.launcher.zeta, dt)
         psi = problem.psi
@@ -256,6 +263,25 @@ def _step_solve(problem: LaunchProblem, state: StepState, j0: int, j1: int, rail
         f_k, e_k = f_new, e_new
         hist.record(i, y_v, f_k, e_k, alpha > 0, q_l, qd_l)
     return hist.result(StepState(y_v, q_l, qd_l, f_k, e_k, alpha, e_km1))
+
+
+def _rail_window_compiled(problem: LaunchProblem, iface, state: StepState, j0, j1, rail):
+    """:func:`_step_solve` on a prescribed rail by the compiled window of :mod:`.active_set`."""
+    veh = problem.vehicle
+    table = problem.__dict__["_step_cache"].setdefault("compiled_inverses", {})
+    s_l = veh.stiffness[:, None] * rail[0] + veh.dashpot[:, None] * rail[1]
+    start = (state.y_v, state.f, state.e, state.alpha, state.e_prev)
+    fs = problem.static_trial[:, j0 : j1 + 1]
+    n_w = veh.normal.size
+    max_sweeps = _MAX_ACTIVE_SET + n_w
+    y_v, f, e, act, alpha = rail_window(
+        iface, veh, table, start, s_l, fs, problem.dt, max_sweeps, _ACTIVE_SET_SWEEPS
+    )
+    e_km1 = e[:, -2].copy() if f.shape[1] > 1 else state.e_prev.copy()
+    end = StepState(
+        y_v[:, -1].copy(), state.q_l, state.qd_l, f[:, -1].copy(), e[:, -1].copy(), alpha, e_km1
+    )
+    return {"f": f, "e": e, "act": act, "y_v": y_v, "q_l": None, "qd_l": None, "state": end}
 
 
 def _launcher_contact_rows(problem: LaunchProblem, cl, j: int, aq, aqd):

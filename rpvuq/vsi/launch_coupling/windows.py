@@ -12,6 +12,8 @@ or the contacts are unilateral, and ``e = m_L r̈`` with the loads of
 
 import numpy as np
 
+from rpvuq.errors import ConfigError
+from rpvuq.vsi.launch_coupling.active_set import compiled_available
 from rpvuq.vsi.launch_coupling.foh import _damping_reaction_maps
 from rpvuq.vsi.launch_coupling.problem import LaunchProblem
 from rpvuq.vsi.launch_coupling.stepping import StepState, _step_solve
@@ -19,7 +21,9 @@ from rpvuq.vsi.launch_coupling.stepping import StepState, _step_solve
 __all__ = ["step_vehicle"]
 
 
-def step_vehicle(problem: LaunchProblem, state: StepState, j0: int, j1: int, rail):
+def step_vehicle(
+    problem: LaunchProblem, state: StepState, j0: int, j1: int, rail, *, backend: str = "auto"
+):
     """The vehicle alone on a prescribed rail motion over samples j0..j1, from ``state`` at j0.
 
     Parameters
@@ -33,6 +37,11 @@ def step_vehicle(problem: LaunchProblem, state: StepState, j0: int, j1: int, rai
         ``r, ṙ, r̈`` [m, m/s, m/s²] at the wheels over the window (w = j1 - j0 + 1), e.g. from
         :meth:`~rpvuq.vsi.launch_coupling.problem.LaunchProblem.rail_window`; springs use
         ``r, ṙ``, the large-mass contact ``r̈``.
+    backend : {"auto", "numba", "numpy"}
+        For the per-step solve (compression-only contacts, non-diagonal damping): ``"numba"``
+        the whole window in one compiled call (:mod:`rpvuq.vsi.launch_coupling.active_set`),
+        ``"numpy"`` one step at a time, ``"auto"`` (default) numba when it is installed. The
+        two agree to round-off; the other paths ignore it.
 
     Returns
     -------
@@ -45,12 +54,18 @@ def step_vehicle(problem: LaunchProblem, state: StepState, j0: int, j1: int, rai
     end : StepState
         The state at ``j1``.
     """
+    if backend not in ("auto", "numba", "numpy"):
+        raise ConfigError(
+            f"backend = {backend!r} is not accepted: expected 'auto', 'numba' or 'numpy'"
+        )
+    if backend == "numba" and not compiled_available():
+        raise ConfigError("backend = 'numba' needs numba installed: use 'numpy' or 'auto'")
     veh = problem.vehicle
     m = veh.n_modes
     if veh.large:
         return _large_mass_window(problem, state, j0, j1, rail)
     if veh.unilateral or not veh.diagonal:
-        out = _step_solve(problem, state, j0, j1, rail=rail)
+        out = _step_solve(problem, state, j0, j1, rail=rail, backend=backend)
         q, qd = out["y_v"][:m], out["y_v"][m:]
         return out["f"], out["e"], out["act"], q, qd, out["state"]
     r, rd = rail[0], rail[1]
