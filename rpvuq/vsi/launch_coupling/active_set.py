@@ -51,12 +51,12 @@ def _rail_kernel(
     diag,
     a4,
     a_v,
-    hold_v,
-    gr_phi,
-    rho_v,
-    w_d,
-    b_d,
-    td_v,
+    hold_t,
+    gr_t,
+    rho_t,
+    wd_t,
+    bd_t,
+    tdv_t,
     n,
     only,
     alpha_s,
@@ -67,7 +67,7 @@ def _rail_kernel(
     max_sweeps,
     settle_after,
     slots,
-    inv_stack,
+    inv_t,
     y_h,
     f_h,
     e_h,
@@ -75,8 +75,10 @@ def _rail_kernel(
     e_prev0,
 ):
     """Steps ``i0 .. w − 1`` of a window, histories sample-major (``y_h`` (w, 2m), ``f_h``,
-    ``e_h``, ``act_h`` (w, n_w), row ``i0 − 1`` the state to start from); the contact state of
-    key ``Σ α_i 2^i`` uses ``inv_stack[slots[key]]``. Returns ``(-1, 0)`` when the window is
+    ``e_h``, ``act_h`` (w, n_w), row ``i0 − 1`` the state to start from); the maps transposed
+    (``hold_t = Pᵀ``, ``gr_t``, ``rho_t``, ``wd_t``, ``bd_t``, ``tdv_t``: every product an
+    update of contiguous rows, no long serial sums); the contact state of key ``Σ α_i 2^i``
+    uses ``inv_t[slots[key]]`` (the inverse, transposed). Returns ``(-1, 0)`` when the window is
     done, or ``(i, key)``: step ``i`` needs the inverse of state ``key`` (rows ``< i`` done)."""
     width, n_w = f_h.shape
     m2 = y_h.shape[1]
@@ -84,6 +86,7 @@ def _rail_kernel(
     av = np.empty(m2)
     s_v = np.empty(n_w)
     sd_v = np.empty(n_w)
+    acc_w = np.empty(n_w)
     de = np.empty(n_w)
     alpha = np.empty(n_w)
     new_alpha = np.empty(n_w)
@@ -101,31 +104,36 @@ def _rail_kernel(
                 av[m + r] = a4[2, r] * q + a4[3, r] * qd
         else:
             for r in range(m2):
-                acc = 0.0
-                for s in range(m2):
-                    acc += a_v[r, s] * y_h[i - 1, s]
-                av[r] = acc
-        for r in range(m2):
-            acc = 0.0
-            for w in range(n_w):
-                acc += hold_v[r, w] * e_h[i - 1, w]
-            av[r] += acc
+                av[r] = 0.0
+            for s in range(m2):
+                y_s = y_h[i - 1, s]
+                for r in range(m2):
+                    av[r] += a_v[s, r] * y_s
+        for w in range(n_w):
+            e_w = e_h[i - 1, w]
+            for r in range(m2):
+                av[r] += hold_t[w, r] * e_w
         for w in range(n_w):
             before = e_prev0[w] if i == 1 else e_h[i - 2, w]
             de[w] = 4.0 * e_h[i - 1, w] - before
-        for w in range(n_w):
-            acc = 0.0
-            for r in range(m2):
-                acc += rho_v[w, r] * av[r]
-            s_v[w] = acc
-            acc_w = 0.0
-            for r in range(m):
-                acc_w += w_d[w, r] * av[m + r]
-            acc_b = 0.0
-            for u in range(n_w):
-                acc_b += b_d[w, u] * de[u]
-            sd_v[w] = s_v[w] + acc_w + acc_b / (2.0 * dt)
+            s_v[w] = 0.0
+            acc_w[w] = 0.0
+            sd_v[w] = 0.0
             alpha[w] = 1.0 if act_h[i - 1, w] else 0.0
+        for r in range(m2):
+            a_r = av[r]
+            for w in range(n_w):
+                s_v[w] += rho_t[r, w] * a_r
+        for r in range(m):
+            a_r = av[m + r]
+            for w in range(n_w):
+                acc_w[w] += wd_t[r, w] * a_r
+        for u in range(n_w):
+            d_u = de[u]
+            for w in range(n_w):
+                sd_v[w] += bd_t[u, w] * d_u
+        for w in range(n_w):
+            sd_v[w] = s_v[w] + acc_w[w] + sd_v[w] / (2.0 * dt)
         # the active-set iteration on the contact state
         sweeps = 0
         settle = False
@@ -145,16 +153,17 @@ def _rail_kernel(
                     + (1.0 - alpha[w]) * s_v[w]
                     - alpha_s[w] * n[w] * f_s
                 )
+                e_new[w] = 0.0
+                td_e[w] = 0.0
+            for u in range(n_w):
+                r_u = rhs_e[u]
+                for w in range(n_w):
+                    e_new[w] += inv_t[slot, u, w] * r_u
+            for u in range(n_w):
+                e_u = e_new[u]
+                for w in range(n_w):
+                    td_e[w] += tdv_t[u, w] * e_u
             for w in range(n_w):
-                acc = 0.0
-                for u in range(n_w):
-                    acc += inv_stack[slot, w, u] * rhs_e[u]
-                e_new[w] = acc
-            for w in range(n_w):
-                acc = 0.0
-                for u in range(n_w):
-                    acc += td_v[w, u] * e_new[u]
-                td_e[w] = acc
                 f_new[w] = rhs_f[w] - alpha[w] * n[w] * td_e[w]
             if not unilateral:
                 break
@@ -180,10 +189,13 @@ def _rail_kernel(
                 alpha[w] = new_alpha[w]
         # the new state
         for r in range(m2):
-            acc = 0.0
-            for w in range(n_w):
-                acc += gr_phi[r, w] * e_new[w]
-            y_h[i, r] = av[r] + acc
+            y_h[i, r] = 0.0
+        for w in range(n_w):
+            e_w = e_new[w]
+            for r in range(m2):
+                y_h[i, r] += gr_t[w, r] * e_w
+        for r in range(m2):
+            y_h[i, r] += av[r]
         for w in range(n_w):
             f_h[i, w] = f_new[w]
             e_h[i, w] = e_new[w]
@@ -229,32 +241,16 @@ def rail_window(iface, veh, table, start, s_l, fs, dt, max_sweeps, settle_after)
     y0, f0, e0, alpha0, e_prev = start
     n_w, width = s_l.shape
     m2 = y0.size
-    if "slots" not in table:
+    if "maps" not in table:
+        table["maps"] = _kernel_maps(iface, veh)
         table["slots"] = np.full(1 << n_w, -1, np.int64)
         table["stack"] = np.zeros((0, n_w, n_w))
     y_h = np.empty((width, m2))
     f_h, e_h = np.empty((width, n_w)), np.empty((width, n_w))
     act_h = np.empty((width, n_w), bool)
     y_h[0], f_h[0], e_h[0], act_h[0] = y0, f0, e0, alpha0 > 0
-    diag = bool(veh.diagonal)
-    m = m2 // 2
-    a_v = np.ascontiguousarray(iface.a_v)
-    a4 = np.ascontiguousarray(
-        [np.diag(a_v[:m, :m]), np.diag(a_v[:m, m:]), np.diag(a_v[m:, :m]), np.diag(a_v[m:, m:])]
-    )
     args = (
-        diag,
-        a4,
-        a_v,
-        np.ascontiguousarray(iface.hold_v),
-        np.ascontiguousarray(iface.gr_phi),
-        np.ascontiguousarray(iface.rho_v),
-        np.ascontiguousarray(iface.w_d),
-        np.ascontiguousarray(iface.b_d),
-        np.ascontiguousarray(iface.td_v),
-        np.ascontiguousarray(veh.normal, float),
-        np.ascontiguousarray(veh.compression_only, bool),
-        veh.static_active.astype(float),
+        *table["maps"],
         np.ascontiguousarray(s_l.T),
         np.ascontiguousarray(fs.T),
         float(dt),
@@ -263,16 +259,38 @@ def rail_window(iface, veh, table, start, s_l, fs, dt, max_sweeps, settle_after)
         int(settle_after),
     )
     eye = np.eye(n_w)
+    e_prev = np.ascontiguousarray(e_prev, float)
     i = 1
     while True:
-        i, key = kernel(
-            i, *args, table["slots"], table["stack"], y_h, f_h, e_h, act_h, np.asarray(e_prev)
-        )
+        i, key = kernel(i, *args, table["slots"], table["stack"], y_h, f_h, e_h, act_h, e_prev)
         if i < 0:
             break
         alpha = ((key >> np.arange(n_w)) & 1).astype(float)
         inverse = np.linalg.inv(eye - (1.0 - alpha)[:, None] * iface.t_v)
         table["slots"][key] = table["stack"].shape[0]
-        table["stack"] = np.concatenate([table["stack"], inverse[None]])
+        table["stack"] = np.concatenate([table["stack"], inverse.T[None]])
     alpha_end = act_h[-1].astype(float)
     return y_h.T.copy(), f_h.T.copy(), e_h.T.copy(), act_h.T.copy(), alpha_end
+
+
+def _kernel_maps(iface, veh):
+    """The fixed arguments of :func:`_rail_kernel` from the vehicle side of a step."""
+    m = veh.n_modes
+    a_v = iface.a_v
+    a4 = np.ascontiguousarray(
+        [np.diag(a_v[:m, :m]), np.diag(a_v[:m, m:]), np.diag(a_v[m:, :m]), np.diag(a_v[m:, m:])]
+    )
+    return (
+        bool(veh.diagonal),
+        a4,
+        np.ascontiguousarray(a_v.T),
+        np.ascontiguousarray(iface.hold_v.T),
+        np.ascontiguousarray(iface.gr_phi.T),
+        np.ascontiguousarray(iface.rho_v.T),
+        np.ascontiguousarray(iface.w_d.T),
+        np.ascontiguousarray(iface.b_d.T),
+        np.ascontiguousarray(iface.td_v.T),
+        np.ascontiguousarray(veh.normal, float),
+        np.ascontiguousarray(veh.compression_only, bool),
+        veh.static_active.astype(float),
+    )
