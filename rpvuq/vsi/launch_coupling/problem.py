@@ -37,6 +37,7 @@ import numpy as np
 from rpvuq.errors import ConfigError
 from rpvuq.vsi.launch_coupling.foh import ModalStepper, _diag_foh, _vehicle_input_maps
 from rpvuq.vsi.launch_coupling.modal import LauncherModal, VehicleModal
+from rpvuq.vsi.launch_coupling.shape_rows import deflection_terms
 from rpvuq.vsi.response import IterationHistory
 
 __all__ = ["LaunchProblem", "LaunchResponse", "constant_acceleration_motion", "launch_problem"]
@@ -158,15 +159,14 @@ class LaunchProblem:
             ``Y, Y_t, Y_x, Y_xt, Y_xx, Y_tt`` [m, m/s, -, 1/s, 1/m, m/s²].
         """
         sl = slice(None) if samples is None else samples
-        psi, psi_x, psi_xx = self.psi[:, sl], self.psi_x[:, sl], self.psi_xx[:, sl]
-        return {
-            "Y": np.einsum("wtm,mt->wt", psi, q),
-            "Y_t": np.einsum("wtm,mt->wt", psi, qd),
-            "Y_x": np.einsum("wtm,mt->wt", psi_x, q),
-            "Y_xt": np.einsum("wtm,mt->wt", psi_x, qd),
-            "Y_xx": np.einsum("wtm,mt->wt", psi_xx, q),
-            "Y_tt": np.einsum("wtm,mt->wt", psi, qdd),
-        }
+        j0, j1, step = sl.indices(self.nt)
+        if step != 1 or j1 - j0 != q.shape[1]:
+            raise ConfigError(
+                f"samples = {samples!r} is not accepted: expected a slice of {q.shape[1]} "
+                "consecutive samples (the modal history's width)"
+            )
+        terms = deflection_terms(self.psi, self.psi_x, self.psi_xx, j0, q, qd, qdd)
+        return dict(zip(("Y", "Y_t", "Y_x", "Y_xt", "Y_xx", "Y_tt"), terms, strict=True))
 
     def rail_with_feedback(self, fb):
         """r, ṙ, r̈ of the rails plus the launcher feedback ``fb`` (from :meth:`feedback`)."""

@@ -16,6 +16,7 @@ from rpvuq.errors import ConfigError
 from rpvuq.vsi.launch_coupling.active_set import compiled_available
 from rpvuq.vsi.launch_coupling.foh import _damping_reaction_maps
 from rpvuq.vsi.launch_coupling.problem import LaunchProblem
+from rpvuq.vsi.launch_coupling.shape_rows import modal_wheel_force
 from rpvuq.vsi.launch_coupling.stepping import StepState, _step_solve
 
 __all__ = ["step_vehicle"]
@@ -122,6 +123,5 @@ def _vehicle_end(state: StepState, q, qd, f, e, e_prev) -> StepState:
 
 def _launcher_window(problem: LaunchProblem, state: StepState, j0: int, j1: int, load):
     """Launcher under the wheel loads (n_w, w) over samples j0..j1 from ``state`` at j0."""
-    psi = problem.psi[:, j0 : j1 + 1]
-    force = -np.einsum("wtm,wt->mt", psi, problem.vehicle.normal[:, None] * load)
+    force = modal_wheel_force(problem.psi, j0, problem.vehicle.normal[:, None] * load)
     return problem.stepper("launcher")(force, state.q_l, state.qd_l)
