@@ -42,6 +42,7 @@ BENCHMARKS = (
     "startup",
     "assembly",
     "coupled_newmark",
+    "contact_options",
 )
 
 

@@ -222,6 +222,26 @@ def accurate_time_step(vehicle: VehicleModal, launcher, velocity, wavelength=Non
     return min(limits) if limits else float("inf")
 
 
+#: Stable radii of recent checks: (id(vehicle), id(launcher), dt, samples) -> (vehicle, launcher,
+#: the shape rows at the samples, radius). The frozen one-step maps depend on the two modal
+#: models, the step and the launcher's shape rows at the checked samples, not on the rails, so
+#: a problem that differs only in its rails (or in anything else the maps do not read) reuses
+#: the radius; the models are held so that their ids stay theirs.
+_RADII: dict = {}
+_RADII_KEPT = 8
+
+
+def _radius_key(problem: LaunchProblem, samples):
+    rows = tuple(
+        np.array(arr[:, j])
+        for j in samples
+        for arr in (problem.psi, problem.psi_x, problem.psi_xx)
+        if arr is not None
+    )
+    key = (id(problem.vehicle), id(problem.launcher), float(problem.dt), tuple(samples))
+    return key, rows
+
+
 def check_time_step(problem: LaunchProblem) -> float:
     """Refuse a time step whose coupled step is unstable (:func:`spectral_radius` above
     :data:`STABLE_RADIUS` at the start, middle or end of the run); returns the radius.
@@ -239,10 +259,20 @@ def check_time_step(problem: LaunchProblem) -> float:
     if "stable_radius" in cache:
         return cache["stable_radius"]
     samples = _check_samples(problem)
+    key, rows = _radius_key(problem, samples)
+    known = _RADII.get(key)
+    if known is not None and all(
+        np.array_equal(a, b) for a, b in zip(known[2], rows, strict=True)
+    ):  # the same frozen maps (a new rail field or motion level on the same models)
+        cache["stable_radius"] = known[3]
+        return known[3]
     radii = [spectral_radius(problem, samples=[j]) for j in samples]
     rho = max(radii)
     if rho <= STABLE_RADIUS:
         cache["stable_radius"] = rho
+        _RADII[key] = (problem.vehicle, problem.launcher, rows, rho)
+        while len(_RADII) > _RADII_KEPT:
+            _RADII.pop(next(iter(_RADII)))
         return rho
     stable = stable_time_step(problem, samples=[samples[int(np.argmax(radii))]])
     accurate = accurate_time_step(problem.vehicle, problem.launcher, float(np.max(problem.v)))

@@ -78,7 +78,10 @@ def step_vehicle(
     q, qd = stepper.recursion(increments, state.y_v[:m], state.y_v[m:])
     phi = veh.wheel_shapes
     u = phi @ q + veh.wheel_residual @ (e - c * (phi @ qd))
-    w_d, b_d = _damping_reaction_maps(veh)
+    cache = problem.__dict__.setdefault("_maps", {})
+    if "damping_reaction" not in cache:  # the vehicle's, the same for every window
+        cache["damping_reaction"] = _damping_reaction_maps(veh)
+    w_d, b_d = cache["damping_reaction"]
     e_ext = np.concatenate([state.e_prev[:, None], e], axis=1)  # BDF2 rate, as in the stepping
     e_dot = np.zeros_like(e)
     e_dot[:, 1:] = (3.0 * e_ext[:, 2:] - 4.0 * e_ext[:, 1:-1] + e_ext[:, :-2]) / (2.0 * problem.dt)

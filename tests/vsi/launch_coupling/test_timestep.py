@@ -81,3 +81,18 @@ def test_monolithic_stepping_needs_a_launcher(vehicle, problem, sine):
     prob = problem(vehicle(), None, sine(), dt=1e-3)
     with pytest.raises(ConfigError, match=r"problem\.launcher = None"):
         lc.step_monolithic(prob, lc.initial_state(prob, rigid=True), 0, 2)
+
+
+def test_stability_check_is_reused_for_other_rails_only(launcher_modes, vehicle, problem, sine):
+    """A problem that differs only in its rails reuses the stable radius of the models (the
+    frozen maps do not read the rails): it equals the radius computed afresh; another step
+    recomputes it."""
+    veh = vehicle("running_only")
+    first = problem(veh, launcher_modes, sine(amplitude=1e-3), dt=1e-3)
+    rho = lc.check_time_step(first)
+    other = problem(veh, launcher_modes, sine(amplitude=2e-3, wavelength=0.9), dt=1e-3)
+    assert lc.check_time_step(other) == rho
+    assert timestep.spectral_radius(other) == pytest.approx(rho, rel=1e-12, abs=0)
+    finer = problem(veh, launcher_modes, sine(amplitude=1e-3), dt=5e-4)
+    assert lc.check_time_step(finer) == pytest.approx(timestep.spectral_radius(finer), rel=1e-12)
+    assert lc.check_time_step(finer) != rho
