@@ -31,7 +31,7 @@ per contact state by numpy once), the shape rows one numba pass (``launch_coupli
 what is left is the IQN-ILS update (numpy QR per iteration, 20-25 %), the numba kernels (35 %)
 and the numpy glue per pass.
 
-Part of ``run.py``; ``--quick``: one round, no "before" runs.
+Part of ``run.py``; ``--quick``: ``running_only`` and ``unilateral``, one round, no "before".
 """
 
 import dataclasses
@@ -70,7 +70,7 @@ def _timed(fn):
     return time.perf_counter() - t0, out
 
 
-def measure(repeat=3, before=True):
+def measure(repeat=3, before=True, scenarios=SCENARIOS):
     """Seconds per scenario (best of ``repeat`` rounds), the 'before' seconds (or None), the
     new-rail-field seconds (build, solve) and the largest relative wheel-load difference
     between the compiled and numpy paths."""
@@ -87,14 +87,14 @@ def measure(repeat=3, before=True):
     case = load_case(CASE)
     bodies = launch_bodies(case)
     runs = {}
-    for name in SCENARIOS:
+    for name in scenarios:
         c = case.with_values({"contact.scenario": name})
         problem, _ = launch_problem_of_case(c, bodies=bodies)
         solve_launch_problem(c, problem)  # warm: numba, caches
         runs[name] = (c, problem)
-    best = dict.fromkeys(SCENARIOS, np.inf)
-    old = dict.fromkeys(SCENARIOS, np.inf) if before else None
-    diff = dict.fromkeys(SCENARIOS, 0.0)
+    best = dict.fromkeys(scenarios, np.inf)
+    old = dict.fromkeys(scenarios, np.inf) if before else None
+    diff = dict.fromkeys(scenarios, 0.0)
     for _ in range(repeat):
         for name, (c, problem) in runs.items():
             t, new = _timed(lambda c=c, p=problem: solve_launch_problem(c, p))
@@ -140,13 +140,14 @@ class _Scaled:
 
 def run(quick: bool) -> list[Row]:
     repeat = 1 if quick else 3
-    best, old, (build, solve), diff = measure(repeat=repeat, before=not quick)
+    scenarios = ("running_only", "unilateral") if quick else SCENARIOS
+    best, old, (build, solve), diff = measure(repeat, not quick, scenarios)
     base = best["running_only"]
     size = "reference launch, 2881 samples, iterative (20 ms windows)" + (
-        " (quick: 1 round)" if quick else f", best of {repeat} rounds"
+        " (quick: 1 round, 2 options)" if quick else f", best of {repeat} rounds"
     )
     rows = []
-    for name in SCENARIOS:
+    for name in scenarios:
         ratio = best[name] / base
         note = ""
         if old is not None:
