@@ -31,6 +31,14 @@ per contact state by numpy once), the shape rows one numba pass (``launch_coupli
 what is left is the IQN-ILS update (numpy QR per iteration, 20-25 %), the numba kernels (35 %)
 and the numpy glue per pass.
 
+Measured (2026-12-19, the shared 2-core machine, load average 4.7, best of 3; numpy paths →
+compiled in the same run): ``running_only`` 0.070 → 0.060 s; ``running_and_upstop`` 0.71 →
+0.080 s (1.3x the spring path); ``all_wheels`` 1.23 → 0.148 s (2.5x); ``unilateral`` 1.26 →
+0.136 s (2.3x); compiled and numpy wheel loads within 6e-13 of the dynamic load; a new rail
+field 0.067 s (``launch_problem`` 0.007 s, solve 0.060 s). A whole launch with other rails
+through ``LaunchSetup.run(rails=...)`` took 0.27 s (0.44 s with the numpy paths and the
+stability check redone, same run), the SRS 0.1 s of it.
+
 Part of ``run.py``; ``--quick``: ``running_only`` and ``unilateral``, one round, no "before".
 """
 
