@@ -12,14 +12,19 @@ or the contacts are unilateral, and ``e = m_L r̈`` with the loads of
 
 import numpy as np
 
+from rpvuq.errors import ConfigError
+from rpvuq.vsi.launch_coupling.active_set import compiled_available
 from rpvuq.vsi.launch_coupling.foh import _damping_reaction_maps
 from rpvuq.vsi.launch_coupling.problem import LaunchProblem
+from rpvuq.vsi.launch_coupling.shape_rows import modal_wheel_force
 from rpvuq.vsi.launch_coupling.stepping import StepState, _step_solve
 
 __all__ = ["step_vehicle"]
 
 
-def step_vehicle(problem: LaunchProblem, state: StepState, j0: int, j1: int, rail):
+def step_vehicle(
+    problem: LaunchProblem, state: StepState, j0: int, j1: int, rail, *, backend: str = "auto"
+):
     """The vehicle alone on a prescribed rail motion over samples j0..j1, from ``state`` at j0.
 
     Parameters
@@ -33,6 +38,11 @@ def step_vehicle(problem: LaunchProblem, state: StepState, j0: int, j1: int, rai
         ``r, ṙ, r̈`` [m, m/s, m/s²] at the wheels over the window (w = j1 - j0 + 1), e.g. from
         :meth:`~rpvuq.vsi.launch_coupling.problem.LaunchProblem.rail_window`; springs use
         ``r, ṙ``, the large-mass contact ``r̈``.
+    backend : {"auto", "numba", "numpy"}
+        For the per-step solve (compression-only contacts, non-diagonal damping): ``"numba"``
+        the whole window in one compiled call (:mod:`rpvuq.vsi.launch_coupling.active_set`),
+        ``"numpy"`` one step at a time, ``"auto"`` (default) numba when it is installed. The
+        two agree to round-off; the other paths ignore it.
 
     Returns
     -------
@@ -45,12 +55,18 @@ def step_vehicle(problem: LaunchProblem, state: StepState, j0: int, j1: int, rai
     end : StepState
         The state at ``j1``.
     """
+    if backend not in ("auto", "numba", "numpy"):
+        raise ConfigError(
+            f"backend = {backend!r} is not accepted: expected 'auto', 'numba' or 'numpy'"
+        )
+    if backend == "numba" and not compiled_available():
+        raise ConfigError("backend = 'numba' needs numba installed: use 'numpy' or 'auto'")
     veh = problem.vehicle
     m = veh.n_modes
     if veh.large:
         return _large_mass_window(problem, state, j0, j1, rail)
     if veh.unilateral or not veh.diagonal:
-        out = _step_solve(problem, state, j0, j1, rail=rail)
+        out = _step_solve(problem, state, j0, j1, rail=rail, backend=backend)
         q, qd = out["y_v"][:m], out["y_v"][m:]
         return out["f"], out["e"], out["act"], q, qd, out["state"]
     r, rd = rail[0], rail[1]
@@ -62,7 +78,10 @@ def step_vehicle(problem: LaunchProblem, state: StepState, j0: int, j1: int, rai
     q, qd = stepper.recursion(increments, state.y_v[:m], state.y_v[m:])
     phi = veh.wheel_shapes
     u = phi @ q + veh.wheel_residual @ (e - c * (phi @ qd))
-    w_d, b_d = _damping_reaction_maps(veh)
+    cache = problem.__dict__.setdefault("_maps", {})
+    if "damping_reaction" not in cache:  # the vehicle's, the same for every window
+        cache["damping_reaction"] = _damping_reaction_maps(veh)
+    w_d, b_d = cache["damping_reaction"]
     e_ext = np.concatenate([state.e_prev[:, None], e], axis=1)  # BDF2 rate, as in the stepping
     e_dot = np.zeros_like(e)
     e_dot[:, 1:] = (3.0 * e_ext[:, 2:] - 4.0 * e_ext[:, 1:-1] + e_ext[:, :-2]) / (2.0 * problem.dt)
@@ -107,6 +126,5 @@ def _vehicle_end(state: StepState, q, qd, f, e, e_prev) -> StepState:
 
 def _launcher_window(problem: LaunchProblem, state: StepState, j0: int, j1: int, load):
     """Launcher under the wheel loads (n_w, w) over samples j0..j1 from ``state`` at j0."""
-    psi = problem.psi[:, j0 : j1 + 1]
-    force = -np.einsum("wtm,wt->mt", psi, problem.vehicle.normal[:, None] * load)
+    force = modal_wheel_force(problem.psi, j0, problem.vehicle.normal[:, None] * load)
     return problem.stepper("launcher")(force, state.q_l, state.qd_l)
