@@ -244,6 +244,18 @@ class ReleaseResponse:
         The analysis band [Hz] (``None``: ``acceleration`` is the raw history).
     formulation : str
         ``"free"`` or ``"held"`` (the braking phase).
+    kind : str
+        ``"at_brake"``: the RPV leaves the arms on the braking shuttle (this module);
+        ``"before_brake"``: it separated from the decelerating shuttle before brake contact
+        (:func:`rpvuq.excitation.release_early.early_release`).
+    arm_force_at_release : float
+        ``N(t*)`` [N]: 0 up to the root finder's tolerance under the criterion, the value at a
+        given ``t_star`` otherwise.
+    contact_arm_force : float
+        ``N`` at brake contact [N] with the RPV on the arms (quasi-static unless an initial
+        state is given); ``<= 0`` is what makes a release ``"before_brake"``.
+    separation_velocity : float
+        x velocity of the RPV's centre of mass at t* [m/s] (the frame of the projection).
     """
 
     time: np.ndarray
@@ -261,6 +273,10 @@ class ReleaseResponse:
     acceleration_raw: np.ndarray
     band_hz: float | None
     formulation: str
+    kind: str = "at_brake"
+    arm_force_at_release: float = float("nan")
+    contact_arm_force: float = float("nan")
+    separation_velocity: float = float("nan")
 
     def to_dataset(self, source: str = "release"):
         """The response as an ``xarray.Dataset`` (dims ``source``, ``location``, ``time``).
@@ -268,7 +284,9 @@ class ReleaseResponse:
         Variables: ``acceleration(source, location, time)`` [m/s²] (band-limited),
         ``acceleration_raw(source, location, time)`` [m/s²], ``arm_force(time)`` [N],
         ``brake_acceleration(time)`` [m/s²]; attrs ``t_contact``, ``t_star`` [s], ``band_hz``
-        [Hz] (-1: no band), ``formulation``, the projection residuals and ``energy_<name>`` [J].
+        [Hz] (-1: no band), ``formulation``, ``release_kind``, ``arm_force_at_release``,
+        ``contact_arm_force`` [N], ``separation_velocity`` [m/s], the projection residuals and
+        ``energy_<name>`` [J].
         Every variable carries ``units`` and ``long_name``.
         """
         import xarray as xr
@@ -282,6 +300,10 @@ class ReleaseResponse:
             "velocity_residual": p.velocity_residual,
             "band_hz": -1.0 if self.band_hz is None else float(self.band_hz),
             "formulation": self.formulation,
+            "release_kind": self.kind,
+            "arm_force_at_release": float(self.arm_force_at_release),
+            "contact_arm_force": float(self.contact_arm_force),
+            "separation_velocity": float(self.separation_velocity),
         }
         attrs.update({f"energy_{k}": float(v) for k, v in p.energy.items()})
         ds = xr.Dataset(
@@ -378,7 +400,7 @@ def _project(bodies, setup, sys_f, w, wd, sag):
     proj = dataclasses.replace(proj, energy=MappingProxyType(energy))
     # the arms' force on the RPV at t* [N], (K_rs w) on the RPV dofs less the RPV's own part
     f_arm = -(np.asarray(setup.system.stiffness @ w)[:n_fd] - np.asarray(sys_f.stiffness @ u))
-    return u, ud, proj, f_arm
+    return u, ud, proj, f_arm, v_frame
 
 
 def simulate_release(
@@ -451,6 +473,10 @@ def simulate_release(
         q0, qd0 = f0 / omega**2, np.zeros(omega.size)
     else:
         q0, qd0 = (np.asarray(s, dtype=float).reshape(omega.size) for s in contact.initial_state)
+    # the arm force at contact (mode-displacement form, continuous at contact)
+    gamma_rpv = phi.T @ (mass @ setup.r_x_rpv)
+    zeta_rs = setup.zeta
+    n_contact = -float(gamma_rpv @ (omega**2 * q0 + 2.0 * zeta_rs * omega * qd0))
 
     if options.formulation == "held":
         a_contact = (f_c - brake.damping * v_c) / m_total  # just after contact (stroke 0)
@@ -474,7 +500,7 @@ def simulate_release(
     # the start state, thrust point at 0) that lift holds: not released
     lift = options.lift_fraction
     sag = lift * (phi @ (-gamma_z * G / omega**2)) if options.gravity and lift > 0.0 else None
-    u, ud, proj, f_arm = _project(bodies, setup, sys_f, phase.w, phase.wd, sag)
+    u, ud, proj, f_arm, v_frame = _project(bodies, setup, sys_f, phase.w, phase.wd, sag)
 
     # free flight: the arms' force removed at once (default) or ramped off over release_duration
     om_f, ramp = free_basis.omega, options.release_duration
@@ -510,6 +536,10 @@ def simulate_release(
         acceleration_raw=acc,
         band_hz=record.band_hz,
         formulation=options.formulation,
+        kind="at_brake",
+        arm_force_at_release=phase.arm_force_at_release,
+        contact_arm_force=n_contact,
+        separation_velocity=v_frame,
     )
 
 

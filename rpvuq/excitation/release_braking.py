@@ -82,6 +82,9 @@ class BrakingPhase(NamedTuple):
         Arm force ``N`` on the samples [N].
     mass_fraction : float
         ``Γ_rpvᵀΓ_x / m_rpv`` of the phase's modes [-].
+    arm_force_at_release : float
+        ``N(t*)`` [N] from the exact state at t* (0 up to the root finder's tolerance under the
+        criterion; the value at a given ``t_star``).
     """
 
     t_star: float
@@ -91,6 +94,7 @@ class BrakingPhase(NamedTuple):
     acceleration: np.ndarray
     arm_force: np.ndarray
     mass_fraction: float
+    arm_force_at_release: float = float("nan")
 
 
 def braking_held(
@@ -136,7 +140,14 @@ def braking_held(
     j = int(np.searchsorted(tau, ts, side="left"))  # first sample at or after t*
     mass_fraction = float(gamma_rpv @ gamma_x) / setup.m_rpv
     return BrakingPhase(
-        ts, j, phi @ qs, phi @ qds, phi[dofs] @ hist.qdd[:, :j], n_arm[lead:], mass_fraction
+        ts,
+        j,
+        phi @ qs,
+        phi @ qds,
+        phi[dofs] @ hist.qdd[:, :j],
+        n_arm[lead:],
+        mass_fraction,
+        float(arm(qs, qds)),
     )
 
 
@@ -236,4 +247,4 @@ def braking_free(
     wd = phi @ xs[m:]
     w = w - w[p_dof] * r_x  # displacements from the thrust point's position at t*
     mass_fraction = float(gam_rpv @ gam_x) / m_rpv
-    return BrakingPhase(ts, j, w, wd, phi[dofs] @ qdd, n_arm[lead:], mass_fraction)
+    return BrakingPhase(ts, j, w, wd, phi[dofs] @ qdd, n_arm[lead:], mass_fraction, float(arm(xs)))

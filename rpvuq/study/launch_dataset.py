@@ -401,6 +401,11 @@ def launch_dataset(setup, problem, response, histories, levels) -> xr.Dataset:
         "first_motion": float(clock.first_motion),
         "brake_contact": float(clock.brake_contact),
         "release": float(release.t_star) if release is not None else float("nan"),
+        "release_kind": release.kind if release is not None else "none",
+        "release_arm_force": float(release.arm_force_at_release) if release else float("nan"),
+        "release_contact_arm_force": (
+            float(release.contact_arm_force) if release else float("nan")
+        ),
         "burn_end": float(clock.burn_end),
         "band_low_hz": 0.0,
         "band_hz": float(clock.band_hz),

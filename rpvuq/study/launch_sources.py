@@ -8,8 +8,11 @@ points on the clock, shape ``(n_location, n_time)`` [m/s²], band-limited to the
 - ``initial_transient`` (:func:`rpvuq.excitation.transient.initial_transient`, free
   formulation): from firing to brake contact, zero after (the release carries on from the
   quasi-static state at contact);
-- ``release`` (:func:`rpvuq.excitation.release.release`, free formulation): zero before brake
-  contact, then the braking shuttle, the RPV leaving the arms at t* and its free flight;
+- ``release`` (:func:`rpvuq.excitation.release.simulate_release`, free formulation): zero before
+  brake contact, then the braking shuttle, the RPV leaving the arms at t* and its free flight;
+  or, when a thrust-driven run decelerates before the brake (rockets burnt out, low exit
+  velocity), zero before the RPV separates from the arms, then its free flight
+  (:func:`rpvuq.excitation.release_early.early_release`);
 - ``engine`` (:func:`rpvuq.excitation.engine.engine_response`): a stationary random response
   over the whole clock; its history is one seeded realisation of its cross-PSD (all sensors
   jointly, :meth:`rpvuq.spectral.response.RandomResponse.realise`);
@@ -26,9 +29,18 @@ end at ``band_hz``.
 
 import numpy as np
 
+from rpvuq.errors import ConfigError
 from rpvuq.excitation.engine import engine_response, load_base_acceleration_psd
 from rpvuq.excitation.exhaust import RocketExhaust, exhaust_response
-from rpvuq.excitation.release import KelvinVoigtBrake, release
+from rpvuq.excitation.release import (
+    BrakeContact,
+    KelvinVoigtBrake,
+    ReleaseBodies,
+    ReleaseOptions,
+    ReleaseRecord,
+    simulate_release,
+)
+from rpvuq.excitation.release_early import early_release, quasi_static_arm
 from rpvuq.excitation.transient import initial_transient
 from rpvuq.fe.dofs import UZ
 
@@ -83,11 +95,17 @@ def initial_transient_history(setup, spec):
 
 
 def release_history(setup, spec):
-    """The release on the clock (zero before brake contact), and its kernel result.
+    """The release on the clock, and its kernel result.
 
     The brake meets the shuttle at the clock's brake contact with the exit velocity and the
     motion's acceleration there; the residual thrust follows the thrust curve (scaled for the
-    exit velocity). Samples at or after contact are the clock's own.
+    exit velocity). If the RPV is still pressed on the arms there (the quasi-static arm force
+    at contact is positive), it leaves them on the braking shuttle
+    (:func:`rpvuq.excitation.release.simulate_release`, ``kind = "at_brake"``; zero before
+    contact). Else, on a thrust-driven run whose rockets burnt out before the brake, it
+    separated earlier, when the run's deceleration took the arm force to zero
+    (:func:`rpvuq.excitation.release_early.early_release`, ``kind = "before_brake"``; zero
+    before the separation). Samples are the clock's own.
 
     Returns
     -------
@@ -97,26 +115,56 @@ def release_history(setup, spec):
     """
     clock = setup.clock
     profile = setup.thrust_profile
-    response = release(
+    bodies = ReleaseBodies(
         setup.vehicle_body,
         setup.transient_basis,
         setup.free_body,
         setup.free_basis,
-        free_x_basis=setup.free_x_basis,
-        brake=KelvinVoigtBrake(spec.brake_stiffness, spec.brake_damping),
-        contact_velocity=float(setup.contact_velocity),
-        contact_acceleration=float(setup.contact_acceleration),
-        thrust=profile.thrust_force,
-        t_contact=clock.brake_contact,
-        mass=float(profile.mass),
-        release_duration=spec.release_duration,
-        lift_fraction=spec.lift_fraction,
+        setup.free_x_basis,
+    )
+    brake = KelvinVoigtBrake(spec.brake_stiffness, spec.brake_damping)
+    options = ReleaseOptions(
+        release_duration=spec.release_duration, lift_fraction=spec.lift_fraction
+    )
+    record = ReleaseRecord(
         dt=clock.dt,
         duration=clock.time[-1] - clock.brake_contact,
         time_origin=0.0,
         output_points=setup.locations,
         band_hz=clock.band_hz,
     )
+    a_c, v_c = float(setup.contact_acceleration), float(setup.contact_velocity)
+    f_c = float(profile.thrust_force(clock.brake_contact))
+    response = None
+    if setup.motion is profile and quasi_static_arm(bodies, a_c, f_c, options=options) <= 0.0:
+        try:
+            response = early_release(
+                bodies,
+                profile,
+                t_from=clock.first_motion,
+                t_contact=clock.brake_contact,
+                contact_velocity=v_c,
+                brake=brake,
+                mass=float(profile.mass),
+                options=options,
+                record=record,
+            )
+        except ConfigError as exc:
+            motion = setup.case.motion
+            raise ConfigError(
+                f"motion.profile = 'thrust' with motion.exit_velocity = "
+                f"{float(motion.exit_velocity):g} m/s: the RPV leaves the arms before the brake "
+                f"and {exc} (motion.profile = 'constant_acceleration' takes any exit velocity)"
+            ) from exc
+    if response is None:
+        contact = BrakeContact(
+            contact_velocity=v_c,
+            contact_acceleration=a_c,
+            thrust=profile.thrust_force,
+            t_contact=clock.brake_contact,
+            mass=float(profile.mass),
+        )
+        response = simulate_release(bodies, contact, brake=brake, options=options, record=record)
     first = int(np.rint(response.time[0] / clock.dt))
     history = _on_clock(clock.time, response.acceleration, first, clock.n_time)
     return spec.scale * history, response
