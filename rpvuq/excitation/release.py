@@ -9,7 +9,9 @@ modules: the brake (:mod:`~rpvuq.excitation.release_brake`), the braking phase
 (:mod:`~rpvuq.excitation.release_time`), the projection
 (:mod:`~rpvuq.excitation.release_projection`), the free flight
 (:mod:`~rpvuq.excitation.release_flight`) and the band checks
-(:mod:`~rpvuq.excitation.release_band`).
+(:mod:`~rpvuq.excitation.release_band`). An RPV that is no longer pressed on the arms at brake
+contact (a thrust-driven run that decelerates after burn-out) separates before it:
+:func:`rpvuq.excitation.release_early.early_release`.
 
 Example (``p`` a :class:`~rpvuq.excitation.thrust.ThrustProfile` from ``for_exit``)::
 
@@ -255,7 +257,9 @@ class ReleaseResponse:
         ``N`` at brake contact [N] with the RPV on the arms (quasi-static unless an initial
         state is given); ``<= 0`` is what makes a release ``"before_brake"``.
     separation_velocity : float
-        x velocity of the RPV's centre of mass at t* [m/s] (the frame of the projection).
+        x velocity of the RPV's centre of mass at t* [m/s], the frame of the projection (from
+        the ground in the free formulation and the early release, relative to the thrust point
+        in the held one).
     """
 
     time: np.ndarray

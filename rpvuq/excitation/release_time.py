@@ -57,7 +57,8 @@ def release_time(n_arm, t_star, grid, duration, n_at) -> float:
         raise ConfigError(
             f"the arm force at brake contact is {n_arm[0]:.6g} N <= 0 (the RPV is not pressed "
             "on the arms): give contact_acceleration and thrust (the ThrustProfile's "
-            "acceleration and thrust_force at its exit_time), or t_star"
+            "acceleration and thrust_force at its exit_time), or t_star; an RPV that left the "
+            "arms before the brake: rpvuq.excitation.release_early.early_release"
         )
     length = grid[i] - grid[i - 1]
     return float(grid[i - 1] + brentq(lambda h: n_at(i, h), 0.0, length, xtol=1e-14))

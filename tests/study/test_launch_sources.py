@@ -73,6 +73,7 @@ def test_every_source_on_one_clock(reference):
     a = ds.attrs
     assert a["firing"] == 0.0 < a["first_motion"] < a["brake_contact"] < a["release"]
     assert a["release"] - a["brake_contact"] < 0.02  # the arms let go within ms of contact
+    assert a["release_kind"] == "at_brake"  # constant acceleration: pressed on the arms at contact
     assert a["band_hz"] == 100.0 and a["band_low_hz"] == 0.0
     t = ds["time"].values
     acc = ds["acceleration"]
@@ -295,6 +296,7 @@ def test_thrust_driven_launch_with_every_source():
     v = ds["v"].values
     assert np.all(v[ds["time"].values < a["first_motion"]] == 0.0)
     assert a["brake_contact"] < a["release"] < a["brake_contact"] + 0.02
+    assert a["release_kind"] == "at_brake" and a["release_contact_arm_force"] > 0.0
     assert float(np.abs(ds["acceleration"].sel(source="release")).max()) > 0.0
 
 
