@@ -5,7 +5,12 @@ t = 0 is rocket firing. The thrust builds up against the shear pin until it brea
 until its front wheels reach the launcher's end (``brake_contact``), the brake stops the shuttle,
 the RPV leaves the arms (``release``, a few ms after contact) and flies free until the clock ends,
 ``sources.release.after`` after contact (whichever sources are on, so that switching one off
-leaves the clock, and the other sources' histories, as they were). Samples are
+leaves the clock, and the other sources' histories, as they were). A thrust-driven run at a low
+exit velocity burns out before the brake and decelerates; the RPV then leaves the arms before
+contact, when they stop pushing it (``release`` < ``brake_contact``, ``release_kind =
+"before_brake"``; :mod:`rpvuq.excitation.release_early`), and the clock still runs to
+``after`` past contact. The release time comes from the release source (the Dataset's
+``release`` attribute), the other events from this clock. Samples are
 ``k dt`` with ``dt`` the case's ``solver.time_step``, so every source's history shares them.
 
 With ``motion.profile = "thrust"`` the VSI run is already on this clock (t = 0 at ignition, held

@@ -42,6 +42,8 @@ Schema (every variable with ``units`` and ``long_name``; z up; ``location`` in
   PSD) and ``psd_min_margin_db(location)``;
 - attributes: case name and kind, the events ``firing`` (0), ``first_motion``,
   ``brake_contact``, ``release`` (NaN with the release source off) and ``burn_end`` [s],
+  ``release_kind`` (``"at_brake"``, ``"before_brake"`` or ``"none"``), ``release_arm_force``
+  (the arms' x force at the release) and ``release_contact_arm_force`` (at brake contact) [N],
   ``vsi_start`` [s] (the VSI run's first sample: first motion, or firing for a thrust-driven
   run, which holds the vehicle until the pin breaks),
   ``band_hz`` and ``band_low_hz`` (0) of the analysis band, ``mode_cutoff_hz`` of the transient

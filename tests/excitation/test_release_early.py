@@ -15,6 +15,8 @@ oscillates from ``e0 = −m0 g / kz01`` at rest, ``ω² = kz01 (1/m0 + 1/m1)``, 
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from rpvuq.errors import ConfigError
 from rpvuq.excitation.release import (
@@ -268,3 +270,21 @@ def test_limits_of_the_early_release():
         _early(bodies, Second())
     with pytest.raises(ConfigError, match="t_contact > t_from"):
         _early(bodies, Run(), t_contact=0.01)
+
+
+@settings(max_examples=12, deadline=None)
+@given(
+    t1=st.floats(0.3, 0.7),
+    tail=st.floats(0.01, 0.2),
+    resist=st.floats(0.02, 0.9),
+)
+def test_separation_time_is_where_the_thrust_meets_the_resistance(t1, tail, resist):
+    """Any linear tail-off from F0 to 0 over [t1, t1 + tail]: t_s = t2 − tail R/F0 (here R is
+    the fraction ``resist`` of F0 through the run's fixed R: F0 = R / resist)."""
+    f0 = R / resist
+    res = _early(
+        xz_toy(), Run(t1=t1, t2=t1 + tail, f0=f0), t_contact=t1 + tail + 0.02, duration=0.01
+    )
+    t_s = t1 + tail - tail * R / f0
+    # Brent's xtol (1e-14 s) plus the round-off of the knot times' sum
+    assert res.t_star == pytest.approx(t_s, abs=1e-13)
