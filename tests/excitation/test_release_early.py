@@ -129,6 +129,15 @@ def test_separation_time_of_a_constant_deceleration_after_burn_out():
     assert res.time[0] >= T_S > res.time[0] - 1e-4
     assert res.t_contact == 0.85 and res.time[-1] == pytest.approx(0.9, abs=1e-9)
     assert np.all(np.isnan(res.arm_force))
+    ds = res.to_dataset()
+    assert ds.attrs["release_kind"] == "before_brake" and ds.attrs["t_star"] == res.t_star
+    assert ds.attrs["contact_arm_force"] == res.contact_arm_force
+    # the shuttle alone: the run's deceleration before contact (−R/m after burn-out), then the
+    # brake on its own mass
+    before = res.brake.time < 0.0
+    burnt = before & (res.time >= T2)
+    np.testing.assert_allclose(res.brake.acceleration[burnt], -R / M, rtol=1e-12)
+    assert res.brake.contact_force[~before][1] > 0.0
 
 
 @pytest.mark.parametrize("lift", [0.0, 0.4])

@@ -94,3 +94,20 @@ def test_the_release_kind_follows_the_arm_force_at_contact(velocity, kind):
     assert np.abs(rel[:, t >= a["release"]]).max() > 0.0
     assert np.all(np.isfinite(ds["combined_acceleration"].values))
     np.testing.assert_array_equal(ds["combined_acceleration"].values, rel)
+
+
+def test_an_early_release_out_of_reach_is_refused_in_case_words(monkeypatch):
+    """A kernel refusal of the early release (here: re-contact) comes back naming the case keys
+    motion.profile and motion.exit_velocity and what they accept."""
+    from rpvuq.errors import ConfigError
+    from rpvuq.study import launch_sources
+
+    def refuse(*args, **kwargs):
+        raise ConfigError("the shuttle would catch the RPV again (re-contact is not modelled)")
+
+    monkeypatch.setattr(launch_sources, "early_release", refuse)
+    with pytest.raises(ConfigError) as info:
+        prepare_launch(parse_case(_case_data(30.0)))
+    message = str(info.value)
+    assert "motion.profile = 'thrust'" in message and "motion.exit_velocity = 30 m/s" in message
+    assert "re-contact" in message and "'constant_acceleration' takes any exit velocity" in message
