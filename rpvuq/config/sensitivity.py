@@ -15,9 +15,21 @@ pick-freeze, any inputs) and the sample size. Keys::
                  "global" (required); either dist = "unif" | "logunif" | "norm" | "lognorm" |
                  "triang" | "truncnorm" with bounds = [...] (the rpvuq.uq.space conventions), or
                  values = [...] (categorical, sobol only; equally likely)
+    [[inputs]]   key = "rails.kl": the rail field as Karhunen-Loeve coordinates, terms in
+                 [1, 200] (required) standard normal inputs named rails.kl[0], rails.kl[1], ...
+                 (the joint expansion of the six rails of the base case's random rails: its PSD
+                 and between-rail coherence), group = "track_unevenness" (default),
+                 shortest_wavelength in [0.05, 16] [m] = 0.25 (the expansion's band: wavelengths
+                 from 32 m down to it; 0.25 m is the random rails' band edge). The base case
+                 needs rails.kind = "random"; no other rails.* input beside it.
 
-Every input is checked against the base case when the case is read: the variant at each end
-of its range (or each categorical value) must be a valid launch case.
+Every input is checked against the base case when the case is read: the key must exist in the
+base case and the whole support of its distribution must lie in the key's accepted range (the
+variant at each end of the support, or at each categorical value, must be a valid launch case;
+an unbounded end is tried as +-1e300, so a normal input on a bounded key is refused: use
+truncnorm); an input of a source the base case has off is refused (it would change nothing).
+Some variants are accepted as case files yet refused when the launch is built (the time-step
+accuracy rule at a higher exit velocity, say): those samples fail, are recorded and counted.
 """
 
 import math
@@ -49,7 +61,14 @@ from rpvuq.constants import SOURCES
 from rpvuq.errors import ConfigError
 from rpvuq.errors import show_value as _show
 
-__all__ = ["SENSITIVITY_GROUPS", "SENSITIVITY_METHODS", "SensitivityCase", "UncertainInput"]
+__all__ = [
+    "KL_KEY",
+    "SENSITIVITY_GROUPS",
+    "SENSITIVITY_METHODS",
+    "RailField",
+    "SensitivityCase",
+    "UncertainInput",
+]
 
 #: Methods of a sensitivity case.
 SENSITIVITY_METHODS = ("pce", "sobol")
@@ -82,6 +101,12 @@ class UncertainInput:
     dist: str | None = None
     bounds: tuple[float, ...] | None = None
     values: tuple | None = None
+    kl_index: int | None = None
+
+    @property
+    def kl(self) -> bool:
+        """Whether this is a Karhunen-Loeve coordinate of the rail field (``rails.kl[k]``)."""
+        return self.kl_index is not None
 
     @property
     def categorical(self) -> bool:
@@ -94,17 +119,72 @@ class UncertainInput:
         return self.values[min(math.floor(x), len(self.values) - 1)]
 
     def ends(self) -> tuple:
-        """Values that span the input (checked against the base case when it is read)."""
+        """The ends of the input's support (each categorical value): every one must be a valid
+        value of the key (an unbounded end stands as +-1e300, a lognormal's lower end as
+        1e-300)."""
         if self.categorical:
             return self.values
         if self.dist in ("unif", "logunif", "triang", "truncnorm"):
             return (self.bounds[0], self.bounds[1])
-        return (self.bounds[0],)  # norm / lognorm: the mean (unbounded tails)
+        if self.dist == "lognorm":
+            return (_TINY, _HUGE)
+        return (-_HUGE, _HUGE)
 
 
-def _read_input(entry: Any, path: str) -> UncertainInput:
+#: Stand-ins for the infinite ends of a support (a finite number a key's range check reads).
+_HUGE, _TINY = 1e300, 1e-300
+
+
+@dataclass(frozen=True)
+class RailField:
+    """The ``key = "rails.kl"`` input: the rail field's Karhunen-Loeve coordinates.
+
+    Attributes
+    ----------
+    terms : int
+        Number of coordinates (standard normal inputs ``rails.kl[k]``).
+    group : str
+    shortest_wavelength : float
+        [m]: the expansion's band is 2 pi / 32 m .. 2 pi / shortest_wavelength rad/m.
+    """
+
+    terms: int
+    group: str = "track_unevenness"
+    shortest_wavelength: float = 0.25
+
+    def inputs(self) -> tuple[UncertainInput, ...]:
+        """The standard normal inputs, one per term."""
+        return tuple(
+            UncertainInput(f"{KL_KEY}[{k}]", self.group, "norm", (0.0, 1.0), kl_index=k)
+            for k in range(self.terms)
+        )
+
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "key": KL_KEY,
+            "group": self.group,
+            "terms": self.terms,
+            "shortest_wavelength": self.shortest_wavelength,
+        }
+
+
+#: The key of the rail field's Karhunen-Loeve input.
+KL_KEY = "rails.kl"
+_KL_RULES = {
+    "key": (Choice((KL_KEY,)), REQUIRED),
+    "group": (Choice(SENSITIVITY_GROUPS), "track_unevenness"),
+    "terms": (Integer(1, 200), REQUIRED),
+    "shortest_wavelength": (Real(0.05, 16.0, unit="m"), 0.25),
+}
+
+
+def _read_input(entry: Any, path: str) -> UncertainInput | RailField:
     if not isinstance(entry, Mapping):
         raise bad_type(path, entry, "a table [[inputs]]")
+    if entry.get("key") == KL_KEY:
+        return RailField(
+            **{k: v for k, v in read_table(entry, path, _KL_RULES).items() if k != "key"}
+        )
     rules = {
         "key": (_KEY, REQUIRED),
         "group": (Choice(SENSITIVITY_GROUPS), REQUIRED),
@@ -153,6 +233,7 @@ class SensitivityCase(Case):
     inputs: tuple[UncertainInput, ...]
     source_path: Path | None
     base_dir: Path
+    rail_field: RailField | None = None
 
     @classmethod
     def from_dict(
@@ -171,20 +252,25 @@ class SensitivityCase(Case):
         entries = required_table(data, "inputs")
         if not isinstance(entries, list) or not entries:
             raise bad_type("inputs", entries, "at least one [[inputs]] table")
-        inputs = tuple(_read_input(e, f"inputs[{i}]") for i, e in enumerate(entries))
+        read = [_read_input(e, f"inputs[{i}]") for i, e in enumerate(entries)]
+        rail_fields = [item for item in read if isinstance(item, RailField)]
+        if len(rail_fields) > 1:
+            raise ConfigError(
+                f"inputs: key = {KL_KEY!r} is given {len(rail_fields)} times; expected once"
+            )
+        inputs: list[UncertainInput] = []
+        for item in read:
+            inputs.extend(item.inputs() if isinstance(item, RailField) else (item,))
+        inputs = tuple(inputs)
         keys = [i.key for i in inputs]
         if len(set(keys)) != len(keys):
             raise ConfigError(f"inputs: a key is given twice in {keys}")
         _check_method(method, inputs)
-        for index, item in enumerate(inputs):
-            for value in item.ends():
-                try:
-                    base.with_values({item.key: list(value) if isinstance(value, tuple) else value})
-                except ConfigError as exc:
-                    raise ConfigError(
-                        f"inputs[{index}] ({item.key} = {_show(value)}): the base case refuses "
-                        f"it: {exc}"
-                    ) from None
+        for index, item in enumerate(read):
+            if isinstance(item, RailField):
+                _check_rail_field(base, index, keys)
+            else:
+                _check_input(base, index, item)
         return cls(
             case=info,
             base=base,
@@ -192,6 +278,7 @@ class SensitivityCase(Case):
             inputs=inputs,
             source_path=source_path,
             base_dir=base_dir,
+            rail_field=rail_fields[0] if rail_fields else None,
             **{"method": method["name"], **{k: method[k] for k in _METHOD_KEYS}},
         )
 
@@ -205,6 +292,10 @@ class SensitivityCase(Case):
         """The TOML-style mapping of this case."""
         inputs = []
         for item in self.inputs:
+            if item.kl:
+                if item.kl_index == 0:
+                    inputs.append(self.rail_field.to_dict())
+                continue
             entry: dict[str, Any] = {"key": item.key, "group": item.group}
             if item.categorical:
                 entry["values"] = [list(v) if isinstance(v, tuple) else v for v in item.values]
@@ -258,3 +349,46 @@ def _check_method(method: Mapping, inputs: tuple[UncertainInput, ...]) -> None:
             )
     elif n & (n - 1):
         raise ConfigError(f"method.samples = {n} is not accepted: expected a power of 2 for sobol")
+
+
+def _check_input(base, index: int, item: UncertainInput) -> None:
+    """The key exists in the base case, its whole support is accepted, its source is on."""
+    where = f"inputs[{index}] ({item.key}"
+    source = re.fullmatch(r"sources\.([a-z_]+)\..+", item.key)
+    if source and source.group(1) in SOURCES:
+        if not getattr(base.sources, source.group(1)).enabled:
+            raise ConfigError(
+                f"{where}): the base case has sources.{source.group(1)} off, so the input "
+                "would change nothing; switch the source on in the base case or drop the input"
+            )
+    for value in item.ends():
+        try:
+            base.with_values({item.key: list(value) if isinstance(value, tuple) else value})
+        except ConfigError as exc:
+            hint = ""
+            if isinstance(value, float) and abs(value) in (_HUGE, _TINY):
+                hint = (
+                    f" (dist = {item.dist!r} has an unbounded support: use 'truncnorm' or "
+                    "'unif' within the key's accepted range)"
+                )
+            raise ConfigError(
+                f"{where} = {_show(value)}): the base case refuses it{hint}: {exc}"
+            ) from None
+
+
+def _check_rail_field(base, index: int, keys) -> None:
+    """The base case has random rails (their PSD and coherence make the expansion) and no other
+    input changes the rails."""
+    where = f"inputs[{index}] (key = {KL_KEY!r})"
+    if not base.sources.track_unevenness.enabled or base.rails.kind != "random":
+        raise ConfigError(
+            f"{where}: needs the base case's rails.kind = 'random' with track_unevenness on "
+            f"(its PSD and coherence define the field); the base case has rails.kind = "
+            f"{base.rails.kind!r}"
+        )
+    others = [k for k in keys if k.startswith("rails.") and not k.startswith(KL_KEY + "[")]
+    if others:
+        raise ConfigError(
+            f"{where}: the rail field's coordinates replace the rails; {others} would change "
+            "the field itself: drop them"
+        )

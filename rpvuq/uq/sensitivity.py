@@ -3,9 +3,12 @@
 :func:`run_sensitivity` runs a :class:`rpvuq.config.SensitivityCase`: its uncertain inputs
 (dotted keys of a base launch case, each in a group: the source it acts through, or ``global``)
 are sampled by the case's method (:func:`rpvuq.uq.pce` or :func:`rpvuq.uq.sobol`), each sample
-is a validated variant of the base case (:meth:`rpvuq.config.Case.with_values`) run by
-:func:`rpvuq.study.run_case`, and the output is the peak |z acceleration| of the combined
-history at every sensor point. The grouped total indices then rank the groups per point.
+is a validated variant of the base case (:meth:`rpvuq.config.Case.with_values`) launched by
+:class:`rpvuq.uq.launch_sampler.LaunchSampler` (source levels and the rail field's
+Karhunen-Loeve coordinates on a prepared set-up; inputs that change the structure or the contact
+on a set-up prepared for their values, one per distinct value), and the output is the peak
+|z acceleration| of the combined history at every sensor point. The grouped total indices then
+rank the groups per point.
 
 Dataset: ``S1``, ``ST`` and their bounds over (``group``, ``location``) as the drivers give them
 (plus ``loo_error`` etc. for pce); ``ranking(location, rank)`` the groups by decreasing ST;
@@ -13,75 +16,21 @@ Dataset: ``S1``, ``ST`` and their bounds over (``group``, ``location``) as the d
 ordering holds and ``first_probability(group, location)`` the share in which each group ranks
 first (NaN for sobol, whose driver does not keep its replicates); the samples as
 ``sample_input(sample, input)`` and ``sample_peak(sample, location)`` [m/s²]. Attributes: the
-method, evaluations and the base case's name.
+method, evaluations, ``set_ups`` (launches prepared in this process) and the base case's name.
 """
-
-import re
 
 import numpy as np
 import xarray as xr
 
 from rpvuq.config import SensitivityCase
 from rpvuq.errors import ConfigError
-from rpvuq.study.launch import prepare_launch
-from rpvuq.study.registry import register_study, run_case
+from rpvuq.study.registry import register_study
+from rpvuq.uq.ensemble import evaluate_model
+from rpvuq.uq.launch_sampler import LaunchSampler
 from rpvuq.uq.pce import pce, pce_indices
-from rpvuq.uq.sobol import sobol
+from rpvuq.uq.sobol import sobol_analyse, sobol_sample
 
 __all__ = ["LaunchSampler", "run_sensitivity", "source_ranking"]
-
-#: A source level: ``sources.<name>.scale`` (reuses the set-up between samples).
-_LEVEL_KEY = re.compile(r"sources\.([a-z_]+)\.scale")
-
-
-class LaunchSampler:
-    """``x (n, d) -> DataArray (sample, location)``: peak |combined z acceleration| [m/s²] of the
-    base launch's variants at the sampled inputs; keeps what it evaluated."""
-
-    def __init__(self, case: SensitivityCase):
-        self.base, self.inputs = case.base, case.inputs
-        self.x: list[np.ndarray] = []
-        self.peaks: list[np.ndarray] = []
-        self.locations = None
-        # Inputs that only change source levels reuse one set-up (models, modal bases, the
-        # other sources' responses): each sample is then LaunchSetup.run(levels=...), the same
-        # launch as the variant's run_case without rebuilding what does not change.
-        levels = [_LEVEL_KEY.fullmatch(item.key) for item in case.inputs]
-        self.level_of = [m.group(1) for m in levels] if all(levels) else None
-        self.setup = prepare_launch(case.base) if self.level_of else None
-
-    def values(self, row) -> dict:
-        """The case values of one sample."""
-        out = {}
-        for item, x in zip(self.inputs, row, strict=True):
-            value = item.value(x)
-            out[item.key] = list(value) if isinstance(value, tuple) else value
-        return out
-
-    def _run(self, row) -> xr.Dataset:
-        values = self.values(row)
-        variant = self.base.with_values(values)  # validated as a case file, in every path
-        if self.setup is None:
-            return run_case(variant)
-        levels = {}
-        for name, (key, value) in zip(self.level_of, values.items(), strict=True):
-            base = getattr(self.base.sources, name).scale
-            if base == 0.0:
-                raise ConfigError(f"{key}: the base case's scale is 0; a level cannot scale it")
-            levels[name] = value / base
-        return self.setup.run(levels=levels)
-
-    def __call__(self, x) -> xr.DataArray:
-        rows = []
-        for row in np.atleast_2d(x):
-            ds = self._run(row)
-            peak = np.abs(ds["combined_acceleration"]).max("time")
-            self.locations = peak["location"].values
-            rows.append(peak.values)
-        peaks = np.stack(rows)
-        self.x.append(np.atleast_2d(x))
-        self.peaks.append(peaks)
-        return xr.DataArray(peaks, dims=("sample", "location"), coords={"location": self.locations})
 
 
 def _problem(case: SensitivityCase) -> dict:
@@ -154,13 +103,28 @@ def run_sensitivity(case: SensitivityCase) -> xr.Dataset:
         membership = np.array([[g == name for name in names] for g in groups])
         if case.bootstrap:
             replicates = _pce_replicates(result, membership)
+        x, peaks = result.x, result.y
     else:
-        ds = sobol(sampler, problem, case.samples, confidence=case.confidence, **common)
+        design = sobol_sample(problem, case.samples, groups=groups, seed=case.seed)
+        # rows sharing structural values side by side: one set-up each (launch_sampler)
+        order = sampler.order(design.x)
+        values, layout, failed = evaluate_model(sampler, design.x[order])
+        back = np.empty_like(order)
+        back[order] = np.arange(order.size)
+        values, failed = values[back], failed[back]
+        y = layout.wrap(values, ("sample",), {})
+        y.attrs = {"units": layout.units, "long_name": layout.long_name}
+        ds = sobol_analyse(
+            design,
+            y,
+            bootstrap=case.bootstrap,
+            confidence=case.confidence,
+            failed=failed,
+        )
         names = list(ds["group"].values)
+        x, peaks = design.x, values
     st = ds["ST"].transpose("group", "location").values
     ranking, probability, first = source_ranking(st, names, replicates)
-    x = np.concatenate(sampler.x)
-    peaks = np.concatenate(sampler.peaks)
     return (
         ds.assign(
             ranking=(
@@ -198,7 +162,8 @@ def run_sensitivity(case: SensitivityCase) -> xr.Dataset:
         )
         .assign_attrs(
             base_case=case.base.name,
-            evaluations=int(x.shape[0]),
+            evaluations=int(ds.attrs.get("n_evaluations", x.shape[0])),
+            set_ups=int(sampler.builds),
             duration=float("nan"),
         )
     )

@@ -1,0 +1,171 @@
+"""Sensitivity inputs that change the structure, the contact or the rail field.
+
+The launches run on the toy bodies (rpvuq.vsi.toy_bodies, swapped in through
+``rpvuq.study.launch.load_model``) on rigid rails. References: a sample is the launch of the
+base case with the sample's values set (``run_case`` of the validated variant, what
+``rpvuq run`` computes), to the round-off of a level (``value / scale * scale``); the rail
+field's track response is linear in its coordinates (the vehicle on rigid rails with bilateral
+contact springs is a linear system driven by R), so doubling xi doubles it and xi = 0 gives 0.
+"""
+
+import numpy as np
+import pytest
+
+from rpvuq.config import load_case
+from rpvuq.errors import ConfigError
+from rpvuq.study import launch, run_case
+from rpvuq.uq.launch_sampler import LaunchSampler, field_rails, rail_field_expansion
+from rpvuq.vsi.toy_bodies import toy_launcher, toy_vehicle
+
+_TOYS = {}
+
+BASE = """
+[case]
+kind = "launch"
+name = "toy"
+[rails]
+kind = "sine"
+amplitude = 1e-3
+wavelength = 1.5
+[contact]
+stiffness = 2e7
+[sources]
+launcher_feedback = false
+[solver]
+time_step = 2e-3
+vehicle_modes = 10
+launcher_modes = 6
+coupling = "monolithic"
+"""
+RANDOM_RAILS = """
+[rails]
+kind = "random"
+psd = "fra"
+psd_class = 6
+scale = 0.02
+"""
+
+
+@pytest.fixture(autouse=True)
+def toy_models(monkeypatch):
+    def toy(name):
+        if name not in _TOYS:
+            _TOYS[name] = toy_launcher() if name == "launcher" else toy_vehicle()
+        return _TOYS[name]
+
+    monkeypatch.setattr(launch, "load_model", toy)
+
+
+def _case(tmp_path, inputs, method='name = "pce"\nsamples = 8\nbootstrap = 0', base=BASE):
+    (tmp_path / "base.toml").write_text(base)
+    text = (
+        '[case]\nkind = "sensitivity"\nname = "study"\n[base]\ncase = "base.toml"\n'
+        f"[method]\n{method}\n" + "".join(f"[[inputs]]\n{entry}\n" for entry in inputs)
+    )
+    path = tmp_path / "study.toml"
+    path.write_text(text)
+    return load_case(path)
+
+
+def _peak(ds):
+    return np.abs(ds["combined_acceleration"]).max("time").values
+
+
+STIFFNESS = 'key = "contact.stiffness"\ngroup = "global"\ndist = "unif"\nbounds = [1e7, 4e7]'
+LEVEL = (
+    'key = "sources.track_unevenness.scale"\ngroup = "track_unevenness"\ndist = "unif"\n'
+    "bounds = [0.5, 2.0]"
+)
+SCENARIO = 'key = "contact.scenario"\ngroup = "global"\nvalues = ["running_only", "all_wheels"]'
+
+
+def test_a_structural_input_rebuilds_and_equals_the_variants_run(tmp_path):
+    """Contact stiffness (structure: a set-up per sample) beside a level (reused): every sample
+    equals run_case of the base with both values set, to the level's round-off."""
+    case = _case(tmp_path, [STIFFNESS, LEVEL])
+    sampler = LaunchSampler(case)
+    assert sampler.kinds == ("structure", "level") and sampler.level_of is None
+    ds = run_case(case)
+    assert ds.attrs["set_ups"] == 8 and ds.attrs["evaluations"] == 8
+    x = ds["sample_input"].values
+    assert len(np.unique(x[:, 0])) == 8
+    for k in (0, 5):
+        values = {"contact.stiffness": x[k, 0], "sources.track_unevenness.scale": x[k, 1]}
+        expected = _peak(run_case(case.base.with_values(values)))
+        np.testing.assert_allclose(ds["sample_peak"].values[k], expected, rtol=1e-12, atol=0)
+    # the stiffness moves the peak (the input is not inert): two samples differ beyond the level
+    assert np.ptp(ds["sample_peak"].values[:, 0] / x[:, 1]) > 1e-3 * ds["sample_peak"].max()
+
+
+def test_a_categorical_contact_scenario_prepares_one_set_up_per_value(tmp_path):
+    """Sobol with the contact scenario (two categories) and a level: 8 (2 + 2) = 32 launches on
+    2 set-ups (the design is ordered by structural values), each sample its variant's run."""
+    case = _case(tmp_path, [SCENARIO, LEVEL], 'name = "sobol"\nsamples = 8\nbootstrap = 20')
+    ds = run_case(case)
+    assert ds.attrs["evaluations"] == 32 and ds.attrs["set_ups"] == 2
+    x = ds["sample_input"].values
+    scenarios = np.where(x[:, 0] < 1.0, "running_only", "all_wheels")
+    assert set(scenarios) == {"running_only", "all_wheels"}
+    for k in (0, 9, 20):
+        values = {"contact.scenario": str(scenarios[k]), "sources.track_unevenness.scale": x[k, 1]}
+        expected = _peak(run_case(case.base.with_values(values)))
+        np.testing.assert_allclose(ds["sample_peak"].values[k], expected, rtol=1e-12, atol=0)
+
+
+def test_the_rail_field_is_a_group_of_standard_normal_inputs(tmp_path):
+    """rails.kl with 3 terms: inputs rails.kl[0..2] in track_unevenness, standard normal; the
+    track response is linear in xi (2 xi doubles it, 0 gives 0); the study runs end to end."""
+    field = 'key = "rails.kl"\nterms = 3\nshortest_wavelength = 2.0'
+    base = BASE.replace('[rails]\nkind = "sine"\namplitude = 1e-3\nwavelength = 1.5\n', "")
+    base = base.replace("time_step = 2e-3", "time_step = 1e-3") + RANDOM_RAILS
+    case = _case(tmp_path, [field, LEVEL], base=base)
+    assert [i.key for i in case.inputs][:3] == ["rails.kl[0]", "rails.kl[1]", "rails.kl[2]"]
+    assert {i.group for i in case.inputs} == {"track_unevenness"}
+    assert all(i.dist == "norm" and i.bounds == (0.0, 1.0) for i in case.inputs[:3])
+    assert case.to_dict()["inputs"][0] == {
+        "key": "rails.kl",
+        "group": "track_unevenness",
+        "terms": 3,
+        "shortest_wavelength": 2.0,
+    }
+    sampler = LaunchSampler(case)
+    assert sampler.kinds == ("rail_field",) * 3 + ("level",)
+    xi = np.array([0.8, -1.1, 0.4])
+
+    def track(row):
+        return sampler.run(row)["acceleration"].sel(source="track_unevenness").values
+
+    one, two = track([*xi, 1.0]), track([*(2 * xi), 1.0])
+    scale = np.abs(one).max()
+    assert scale > 0
+    np.testing.assert_allclose(two, 2 * one, rtol=0, atol=1e-9 * scale)
+    np.testing.assert_allclose(track([0.0, 0.0, 0.0, 1.0]), 0.0, atol=1e-12 * scale)
+    assert sampler.builds == 1  # one set-up for every rail field
+    rails = field_rails(rail_field_expansion(case), xi)
+    expansion = rail_field_expansion(case)
+    x = np.linspace(0.0, 16.0, 7)
+    r = np.stack([rails.profiles[name].evaluate(x)[0] for name in expansion.rails])
+    np.testing.assert_allclose(r, expansion.profile(xi, x), rtol=0, atol=1e-9 * np.abs(r).max())
+    ds = run_case(case)
+    assert ds.attrs["evaluations"] == 8 and np.all(np.isfinite(ds["ST"].values))
+
+
+def test_inputs_are_checked_against_the_base_case(tmp_path):
+    normal = 'key = "motion.exit_velocity"\ngroup = "global"\ndist = "norm"\nbounds = [38, 1]'
+    with pytest.raises(ConfigError, match=r"motion\.exit_velocity = -1e\+300.*truncnorm"):
+        _case(tmp_path, [normal])
+    off = 'key = "sources.release.lift_fraction"\ngroup = "release"\ndist = "unif"\nbounds = [0, 1]'
+    with pytest.raises(ConfigError, match=r"inputs\[0\] \(sources\.release\.lift_fraction\).*off"):
+        _case(tmp_path, [off])
+    field = 'key = "rails.kl"\nterms = 3'
+    with pytest.raises(ConfigError, match=r"inputs\[0\].*rails\.kind = 'random'"):
+        _case(tmp_path, [field])
+    base = BASE.replace('[rails]\nkind = "sine"\namplitude = 1e-3\nwavelength = 1.5\n', "")
+    other = 'key = "rails.scale"\ngroup = "track_unevenness"\ndist = "unif"\nbounds = [0.5, 1]'
+    with pytest.raises(ConfigError, match=r"would change the field"):
+        _case(tmp_path, [field, other], base=base + RANDOM_RAILS)
+    with pytest.raises(ConfigError, match=r"inputs\[0\]\.terms"):
+        _case(tmp_path, ['key = "rails.kl"\nterms = 0'], base=base + RANDOM_RAILS)
+    wide = STIFFNESS.replace("4e7", "1e11")  # beyond contact.stiffness's [1e4, 1e10]
+    with pytest.raises(ConfigError, match=r"contact\.stiffness = 100000000000\.0 is out of range"):
+        _case(tmp_path, [wide])
