@@ -337,7 +337,7 @@ def _cmd_run(args) -> int:
     say = _stage_printer(args.quiet)
     say(f"running {case.summary()}")
     started = time.monotonic()
-    ds = run_case(case)
+    ds = run_case(case) if args.scheduler is None else run_case(case, client=args.scheduler)
     say(f"solved in {time.monotonic() - started:.1f} s; writing {output}")
     _write(ds, output, args.overwrite)
     simulated = ""
@@ -405,6 +405,12 @@ def _parser() -> argparse.ArgumentParser:
     run.add_argument("--overwrite", action="store_true", help=_OVERWRITE_HELP)
     run.add_argument(
         "-q", "--quiet", action="store_true", help="no stage lines on stderr (none when piped)"
+    )
+    run.add_argument(
+        "--scheduler",
+        metavar="ADDRESS",
+        help="run a study's evaluations on this existing dask cluster (e.g. tcp://host:8786), "
+        "used unchanged (sensitivity cases; default: in this process)",
     )
     _case_options(run)
     run.set_defaults(handler=_cmd_run)

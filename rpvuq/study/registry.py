@@ -6,6 +6,7 @@ A case kind registers its study here (:func:`register_study`) next to its case c
 """
 
 import importlib
+import inspect
 import json
 import re
 from collections.abc import Callable, Iterator
@@ -99,8 +100,12 @@ def provenance(case) -> dict[str, str]:
     }
 
 
-def run_case(case) -> xr.Dataset:
+def run_case(case, *, client=None) -> xr.Dataset:
     """Run a validated case (any registered kind); its Dataset with provenance attributes.
+
+    ``client`` (a ``distributed.Client`` or a scheduler address such as
+    ``"tcp://host:8786"``) runs the evaluations of a study on that dask cluster, used as it is
+    (``rpvuq run --scheduler ADDRESS``); only kinds whose study takes a ``client`` accept it.
 
     Raises
     ------
@@ -112,8 +117,16 @@ def run_case(case) -> xr.Dataset:
         A numerical fault (overflow, a singular or non-finite system) in the solve.
     """
     study = _study(case)
+    options = {}
+    if client is not None:
+        if "client" not in inspect.signature(study.run).parameters:
+            raise ConfigError(
+                f"scheduler = {client!r}: the {case.kind!r} study does not run on a dask "
+                "cluster; run it without a scheduler"
+            )
+        options["client"] = client
     with numerical_faults(f"{case.name}: the {case.kind} solve"):
-        ds = study.run(case)
+        ds = study.run(case, **options)
     return ds.assign_attrs(provenance(case))
 
 

@@ -16,7 +16,8 @@ Dataset: ``S1``, ``ST`` and their bounds over (``group``, ``location``) as the d
 ordering holds and ``first_probability(group, location)`` the share in which each group ranks
 first (NaN for sobol, whose driver does not keep its replicates); the samples as
 ``sample_input(sample, input)`` and ``sample_peak(sample, location)`` [m/s²]. Attributes: the
-method, evaluations, ``set_ups`` (launches prepared in this process) and the base case's name.
+method, evaluations, ``n_failed``, ``set_ups`` (launches prepared in this process: 0 when a
+cluster ran them) and the base case's name.
 """
 
 import numpy as np
@@ -87,8 +88,13 @@ def _pce_replicates(result, membership: np.ndarray) -> np.ndarray:
     return np.stack(reps, axis=-1)
 
 
-def run_sensitivity(case: SensitivityCase) -> xr.Dataset:
-    """Run a sensitivity case (module docstring); its indices, ranking and samples."""
+def run_sensitivity(case: SensitivityCase, *, client=None) -> xr.Dataset:
+    """Run a sensitivity case (module docstring); its indices, ranking and samples.
+
+    ``client``: None evaluates in this process; a ``distributed.Client`` or a scheduler address
+    runs the launches in batches on that cluster, unchanged (:func:`rpvuq.uq.run_ensemble`;
+    each worker keeps its set-ups between batches; a failed launch is recorded and left out).
+    """
     if not isinstance(case, SensitivityCase):
         raise ConfigError(f"case = {type(case).__name__}: expected a SensitivityCase")
     sampler = LaunchSampler(case)
@@ -97,7 +103,9 @@ def run_sensitivity(case: SensitivityCase) -> xr.Dataset:
     common = {"groups": groups, "seed": case.seed, "bootstrap": case.bootstrap}
     replicates = None
     if case.method == "pce":
-        result = pce(sampler, problem, case.samples, confidence=case.confidence, **common)
+        result = pce(
+            sampler, problem, case.samples, confidence=case.confidence, client=client, **common
+        )
         ds = result.dataset
         names = list(ds["group"].values)
         membership = np.array([[g == name for name in names] for g in groups])
@@ -108,7 +116,7 @@ def run_sensitivity(case: SensitivityCase) -> xr.Dataset:
         design = sobol_sample(problem, case.samples, groups=groups, seed=case.seed)
         # rows sharing structural values side by side: one set-up each (launch_sampler)
         order = sampler.order(design.x)
-        values, layout, failed = evaluate_model(sampler, design.x[order])
+        values, layout, failed = evaluate_model(sampler, design.x[order], client=client)
         back = np.empty_like(order)
         back[order] = np.arange(order.size)
         values, failed = values[back], failed[back]
@@ -164,6 +172,7 @@ def run_sensitivity(case: SensitivityCase) -> xr.Dataset:
             base_case=case.base.name,
             evaluations=int(ds.attrs.get("n_evaluations", x.shape[0])),
             set_ups=int(sampler.builds),
+            n_failed=int(ds.attrs.get("n_failed", 0)),
             duration=float("nan"),
         )
     )
