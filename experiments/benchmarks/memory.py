@@ -6,21 +6,26 @@ are the inputs; its outputs are the six peaks |a|max):
 
 - **peaks and indices**: :func:`rpvuq.uq.sobol` on the peaks, 2048 × (3 + 2) = 10,240
   evaluations in-process, 200 bootstrap replicates;
-- **histories streamed**: :func:`rpvuq.uq.run_ensemble` of the histories (10,000 × 6 × 2881),
-  batches of 500 streamed to NetCDF files (``store=``) on an in-process dask cluster, then the
-  peaks taken from the returned ensemble.
+- **histories streamed**: the same Sobol design (2048 × 5 = 10,240 samples) run by
+  :func:`rpvuq.uq.run_ensemble` on the histories (10,240 × 6 × 2881), batches of 500 streamed
+  to a Zarr store (``store=``) on an in-process dask cluster, the ensemble keeping only each
+  sample's six peaks (``reduce=``), and the indices of the peaks
+  (:func:`rpvuq.uq.sobol_analyse`, 200 bootstrap replicates) from what it kept.
 
 Both run in order in one fresh ``python`` process (the small study first; the peak never
 decreases); the figure is that process's peak resident set
 (:func:`peak_rss`: ``VmHWM``, or ``ru_maxrss``) after each study, against its resident set after
 the imports, and
 the "estimate" is the bytes of the arrays the study cannot do without (evaluations × outputs ×
-8). Quick mode: 256 × 5 evaluations and 1,000 histories.
+8; for the streamed study the peaks plus one batch of histories). Quick mode: 256 × 5
+evaluations in both.
 
-What it shows (for the owners of ``rpvuq.uq.ensemble``): ``run_ensemble`` streams each batch to
-disk as it arrives but also keeps every batch and returns all histories in memory
-(``Ensemble.values``), so the peak of a history study grows with samples × history length; a
-study that needs only the peaks must reduce in the model (as the first study does).
+What it shows: with ``reduce`` the ensemble keeps the summaries only, at most two batches are
+in flight and each is released once written, so the peak is a few batches (a batch of 500
+histories is 69 MB, and the model's temporaries a few times that) above the imports, whatever
+the number of samples; the histories are on disk (``Ensemble.outputs()`` opens them lazily).
+Before the Zarr store and ``reduce`` (run_ensemble kept every history and returned them all)
+this study peaked at 2.97 GB.
 """
 
 import json
@@ -51,6 +56,11 @@ def peaks(x):
     )
 
 
+def peak_of(y):
+    """The peaks |a|max over the last axis of a batch's histories (the ensemble's ``reduce``)."""
+    return np.abs(y).max(axis=-1)
+
+
 def peak_rss() -> int:
     """This process's peak resident set [bytes]: ``VmHWM`` of /proc/self/status where there is
     one (``ru_maxrss`` survives ``execve`` on Linux and would report the parent's peak),
@@ -70,7 +80,7 @@ def _child(mode: str, n: int, base: int) -> dict:
 
     from distributed import Client, LocalCluster
 
-    from rpvuq.uq import run_ensemble, sobol
+    from rpvuq.uq import run_ensemble, sobol, sobol_analyse, sobol_sample
 
     t0 = time.perf_counter()
     if mode == "peaks":
@@ -78,19 +88,32 @@ def _child(mode: str, n: int, base: int) -> dict:
         evals, need = int(ds.attrs["n_evaluations"]), int(ds.attrs["n_evaluations"]) * SENSORS * 8
         extra = {"S1_shape": list(ds.S1.shape)}
     else:
-        x = np.random.default_rng(0).uniform(0.5, 1.5, size=(n, 3))
+        design = sobol_sample(PROBLEM, n)
         with (
             tempfile.TemporaryDirectory() as store,
             LocalCluster(n_workers=1, threads_per_worker=1, processes=False) as cluster,
             Client(cluster, set_as_default=False) as client,
         ):
             ens = run_ensemble(
-                histories, x, client=client, store=store, batched=True, batch_size=500, seed=None
+                histories,
+                design.x,
+                client=client,
+                store=store,
+                batched=True,
+                batch_size=500,
+                seed=None,
+                reduce=peak_of,
             )
-            disk = sum(p.stat().st_size for p in Path(store).iterdir())
-            top = np.abs(np.asarray(ens.values)).max(axis=-1)
-        evals, need = n, n * SENSORS * NT * 8
-        extra = {"disk_bytes": disk, "peaks_shape": list(top.shape)}
+            disk = sum(p.stat().st_size for p in Path(store).rglob("*") if p.is_file())
+            ds = sobol_analyse(design, ens.values, bootstrap=200)
+        evals = int(design.x.shape[0])
+        need = evals * SENSORS * 8 + 500 * SENSORS * NT * 8  # the peaks kept and one batch
+        extra = {
+            "disk_bytes": disk,
+            "peaks_shape": list(ens.values.shape),
+            "S1_shape": list(ds.S1.shape),
+            "histories_bytes": evals * SENSORS * NT * 8,
+        }
     seconds = time.perf_counter() - t0
     peak = peak_rss()
     return {"seconds": seconds, "base": base, "peak": peak, "n": evals, "need": need, **extra}
@@ -118,7 +141,7 @@ def _measure(sizes):
 def run(quick: bool) -> list:
     """Rows of the table (see the module docstring)."""
     rows = []
-    sizes = {"peaks": 256 if quick else 2048, "histories": 1000 if quick else 10_000}
+    sizes = {"peaks": 256 if quick else 2048, "histories": 256 if quick else 2048}
     labels = ("memory: peaks and indices", "memory: histories streamed to disk")
     for label, r in zip(labels, _measure(sizes), strict=True):
         grown = r["peak"] - r["base"]
@@ -127,7 +150,10 @@ def run(quick: bool) -> list:
             f"{r['base'] / 1e9:.2f} GB after imports); arrays needed {r['need'] / 1e6:.1f} MB"
         )
         if "disk_bytes" in r:
-            note += f"; {r['disk_bytes'] / 1e9:.2f} GB written to the store"
+            note += (
+                f"; {r['disk_bytes'] / 1e9:.2f} GB written to the store "
+                f"({r['histories_bytes'] / 1e9:.2f} GB of histories)"
+            )
         rows.append(
             Row(
                 benchmark=label,

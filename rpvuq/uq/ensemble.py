@@ -16,19 +16,26 @@ rows per dask task.
 - **Failures.** An exception raised by the model for one sample is caught; the sample's outputs
   are NaN and its ``error`` holds ``"TypeName: message"``. :attr:`Ensemble.n_failed` counts them.
   (A *batched* model that raises is re-run sample by sample to find the culprits.)
-- **Store.** With ``store=DIR`` every finished batch is written atomically to
-  ``DIR/batch_<start>_<stop>.nc`` (NetCDF-4, :func:`rpvuq.io.write_dataset`) by the client as it
-  arrives; a rerun reads the batches present (checking that their seed, range and inputs are
-  those of the run: a checksum of the rows) and evaluates only the missing ones, so an
-  interrupted study resumes where it stopped. Batch files depend on the batch size: resume with
-  the same ``batch_size``.
+- **Store.** With ``store=DIR`` every finished batch is written to a Zarr store there
+  (:mod:`rpvuq.uq.ensemble_store`: one array over all samples, a batch per chunk, a small mark
+  file per finished batch written after its values) by the client as it arrives; a rerun
+  evaluates only the batches not marked (checking that the store's run and each batch's input
+  rows are this run's), so an interrupted study resumes where it stopped (with the stored
+  ``batch_size``). :func:`open_outputs` opens the stored outputs lazily.
+- **Memory.** ``reduce`` keeps only a summary of each batch (``reduce(y)`` of the batch's
+  outputs as a DataArray (sample, ...), e.g. the peak over ``time``): :attr:`Ensemble.values`
+  holds the summaries, the full outputs go to the store only (computed on the worker; with no
+  store they never leave it). At most ``max_in_flight`` batches (default two per worker) are
+  submitted at a time and each result is released once written, so the memory of a study is a
+  few batches plus the summaries, whatever the number of samples.
+- **Lost workers.** A batch whose worker dies is run again by dask on another worker; its
+  samples' generators depend on (seed, i) only, so the result is the same.
 
 A per-sample model is ``func(x_i, rng) -> array_like or DataArray`` with ``x_i`` of shape (d,)
 and a fixed output shape; a batched model (``batched=True``) is ``func(x_batch) -> (b, ...)``
 or a DataArray with a ``sample`` dimension, deterministic in its inputs.
 """
 
-import hashlib
 import math
 import os
 import sys
@@ -41,10 +48,18 @@ import numpy as np
 import xarray as xr
 
 from rpvuq.errors import ConfigError
-from rpvuq.io import read_dataset, write_dataset
+from rpvuq.uq.ensemble_store import EnsembleStore, open_outputs
 from rpvuq.uq.outputs import OutputLayout, as_output_matrix
 
-__all__ = ["BLAS_ENV", "Ensemble", "evaluate_model", "local_cluster", "run_ensemble", "sample_rng"]
+__all__ = [
+    "BLAS_ENV",
+    "Ensemble",
+    "evaluate_model",
+    "local_cluster",
+    "open_outputs",
+    "run_ensemble",
+    "sample_rng",
+]
 
 #: Environment of the worker processes of the default cluster: one BLAS thread each.
 BLAS_ENV = {"OMP_NUM_THREADS": "1", "MKL_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1"}
@@ -62,18 +77,27 @@ class Ensemble:
     Attributes
     ----------
     values : xarray.DataArray, dims (sample, *output dims)
-        The outputs; NaN for failed samples.
+        The outputs (their ``reduce`` summaries when one was given); NaN for failed samples.
     error : ndarray of str, shape (n,)
         ``""`` for a sample that succeeded, else ``"TypeName: message"``.
     n_batches : int
     n_resumed : int
         Batches read from the store instead of evaluated.
+    store : Path or None
+        The store directory (its full outputs: :meth:`outputs`).
     """
 
     values: xr.DataArray
     error: np.ndarray
     n_batches: int
     n_resumed: int
+    store: Path | None = None
+
+    def outputs(self) -> xr.DataArray:
+        """The full outputs in the store, lazily (:func:`open_outputs`)."""
+        if self.store is None:
+            raise ConfigError("outputs(): the ensemble ran without a store")
+        return open_outputs(self.store)
 
     @property
     def failed(self) -> np.ndarray:
@@ -125,9 +149,9 @@ def _per_sample(func, rows, outputs, errors, start, seed):
     return layout
 
 
-def _run_batch(func, rows: np.ndarray, start: int, seed: int, batched: bool) -> dict:
-    """Evaluate one batch (runs on a worker). Returns the outputs (b, m) with NaN rows for
-    failures, the error texts and the output layout (None if every sample failed)."""
+def _evaluate_batch(func, rows: np.ndarray, start: int, seed: int, batched: bool) -> dict:
+    """Outputs (b, m) of one batch with NaN rows for failures, the error texts and the output
+    layout (None if every sample failed)."""
     b = rows.shape[0]
     errors = [""] * b
     if batched:
@@ -150,72 +174,37 @@ def _run_batch(func, rows: np.ndarray, start: int, seed: int, batched: bool) -> 
     return {"start": start, "values": values, "errors": errors, "layout": layout}
 
 
+def _reduced(part: dict, reduce) -> dict:
+    """``part`` with ``reduced``/``reduced_layout``: ``reduce`` of its outputs (as a DataArray
+    (sample, ...))."""
+    b = len(part["errors"])
+    if reduce is None or part["layout"] is None:
+        return {**part, "reduced": part["values"], "reduced_layout": part["layout"]}
+    layout = part["layout"]
+    y = layout.wrap(part["values"], ("sample",), {})
+    y.name = layout.name
+    y.attrs = {"units": layout.units, "long_name": layout.long_name}
+    values, small = as_output_matrix(reduce(y), b)
+    if small.name == "y":
+        small = OutputLayout(
+            small.dims, small.shape, small.coords, layout.name, layout.units, layout.long_name
+        )
+    return {**part, "reduced": values, "reduced_layout": small}
+
+
+def _run_batch(func, rows, start, seed, batched, reduce=None, keep=True) -> dict:
+    """Evaluate one batch (runs on a worker): its outputs (``keep``: the full ones, for the
+    store) and their ``reduce`` summaries."""
+    part = _reduced(_evaluate_batch(func, rows, start, seed, batched), reduce)
+    if not keep:
+        part["values"] = None
+    return part
+
+
 def _squeeze_sample(result):
     if isinstance(result, xr.Dataset | xr.DataArray):
         return result.isel(sample=0)
     return np.asarray(result, dtype=float)[0]
-
-
-def _checksum(rows: np.ndarray) -> str:
-    return hashlib.sha256(np.ascontiguousarray(rows, dtype=float).tobytes()).hexdigest()[:16]
-
-
-def _batch_path(store: Path, start: int, stop: int) -> Path:
-    return store / f"batch_{start:08d}_{stop:08d}.nc"
-
-
-def _write_batch(path: Path, part: dict, rows: np.ndarray, seed, batched: bool) -> None:
-    layout: OutputLayout | None = part["layout"]
-    b = rows.shape[0]
-    if layout is None:
-        layout = OutputLayout((), (), {})
-        values = np.full((b, 1), np.nan)
-        attrs = {"all_failed": 1}
-    else:
-        values, attrs = part["values"], {"all_failed": 0}
-    da = layout.wrap(values, ("sample",), {"sample": np.arange(part["start"], part["start"] + b)})
-    da.attrs = {"units": layout.units, "long_name": layout.long_name}
-    ds = xr.Dataset({"y": da})
-    ds["error"] = xr.DataArray(
-        np.array(part["errors"], dtype=object),
-        dims=("sample",),
-        attrs={"units": "1", "long_name": "error of the evaluation ('' if none)"},
-    )
-    ds.attrs = dict(
-        attrs,
-        name=layout.name,
-        seed=-1 if seed is None else int(seed),
-        batched=int(batched),
-        checksum=_checksum(rows),
-    )
-    write_dataset(ds, path)
-
-
-def _read_batch(path: Path, rows: np.ndarray, seed, batched: bool) -> dict:
-    ds = read_dataset(path)
-    want = {"seed": -1 if seed is None else int(seed), "batched": int(batched)}
-    for key, value in want.items():
-        if int(ds.attrs.get(key, -2)) != value:
-            raise ConfigError(
-                f"store batch '{path}' has {key} = {ds.attrs.get(key)!r}, this run {value!r}: "
-                "use another store or remove it"
-            )
-    if ds.attrs.get("checksum") != _checksum(rows):
-        raise ConfigError(f"store batch '{path}' holds other inputs than this run's rows")
-    y = ds["y"]
-    errors = [str(e) for e in ds["error"].values]
-    if int(ds.attrs["all_failed"]):
-        return {"start": int(y.sample[0]), "values": None, "errors": errors, "layout": None}
-    values, layout = as_output_matrix(y.drop_vars("sample"), rows.shape[0])
-    layout = OutputLayout(
-        layout.dims,
-        layout.shape,
-        layout.coords,
-        str(ds.attrs["name"]),
-        layout.units,
-        layout.long_name,
-    )
-    return {"start": int(y.sample[0]), "values": values, "errors": errors, "layout": layout}
 
 
 def local_cluster(n_workers: int | None = None, processes: bool = True):
@@ -284,6 +273,8 @@ def run_ensemble(
     store: str | Path | None = None,
     batched: bool = False,
     progress: bool = False,
+    reduce: Callable | None = None,
+    max_in_flight: int | None = None,
 ) -> Ensemble:
     """Evaluate ``func`` at every row of ``x`` in batches on a dask cluster.
 
@@ -296,14 +287,19 @@ def run_ensemble(
     seed : int or None
         Root of the per-sample generators; None passes ``rng=None``.
     batch_size : int, optional
-        Rows per task; default ``ceil(n / (4 workers))``.
+        Rows per task; default the store's when resuming, else ``ceil(n / (4 workers))``.
     client : None, distributed.Client or str
         None: a local cluster (see the module docstring), closed at the end.
     store : path of a directory, optional
-        Stream batches to NetCDF files there and resume from those present.
+        Stream the batches' outputs to a Zarr store there and resume from the batches present.
     batched : bool
     progress : bool
         Print batches done and the time left to stderr.
+    reduce : callable, optional
+        ``reduce(y)`` of a batch's outputs (a DataArray (sample, ...)) -> its summaries
+        (sample, ...): what :attr:`Ensemble.values` keeps (the full outputs go to the store).
+    max_in_flight : int, optional
+        Batches submitted at a time (default two per worker).
 
     Returns
     -------
@@ -311,45 +307,83 @@ def run_ensemble(
     """
     x = _check_inputs(x, batch_size)
     n = x.shape[0]
-    if store is not None:
-        store = Path(store)
-        store.mkdir(parents=True, exist_ok=True)
+    for name, value in (("max_in_flight", max_in_flight),):
+        if value is not None and (
+            isinstance(value, bool) or not isinstance(value, int) or value < 1
+        ):
+            raise ConfigError(f"{name} = {value!r}: expected an integer >= 1")
     dask_client, owned = _connect(client)
     try:
-        if batch_size is None:
-            workers = max(1, len(dask_client.scheduler_info().get("workers", {})))
-            batch_size = max(1, math.ceil(n / (4 * workers)))
-        starts = list(range(0, n, batch_size))
-        parts, pending = [], {}
-        for start in starts:
+        workers = max(1, len(dask_client.scheduler_info().get("workers", {})))
+        default = max(1, math.ceil(n / (4 * workers)))
+        opened = None
+        if store is not None:
+            opened = EnsembleStore(store, n, batch_size, seed, batched, default=default)
+            batch_size = opened.batch_size
+        batch_size = batch_size or default
+        parts, todo = [], []
+        for start in range(0, n, batch_size):
             stop = min(start + batch_size, n)
-            path = _batch_path(store, start, stop) if store is not None else None
-            if path is not None and path.exists():
-                parts.append(_read_batch(path, x[start:stop], seed, batched))
+            if opened is not None and opened.finished(start, stop, x[start:stop]):
+                parts.append({**_reduced(opened.read(start, stop), reduce), "values": None})
             else:
-                future = dask_client.submit(
-                    _run_batch, func, x[start:stop], start, seed, batched, pure=False
-                )
-                pending[future] = (start, stop, path)
+                todo.append((start, stop))
         n_resumed = len(parts)
-        started = time.monotonic()
-        # in submission order (the batches run in parallel meanwhile): no default client needed
-        for done, future in enumerate(list(pending), start=1):
-            start, stop, path = pending[future]
-            part = future.result()
-            if path is not None:
-                _write_batch(path, part, x[start:stop], seed, batched)
-            parts.append(part)
-            if progress:
-                _progress(done, len(pending), started)
+        parts += _submit_all(
+            dask_client,
+            func,
+            x,
+            todo,
+            seed,
+            batched,
+            reduce,
+            opened,
+            max_in_flight or 2 * workers,
+            progress,
+        )
     finally:
         for resource in owned:
             resource.close()
-    return _assemble(parts, n, len(starts), n_resumed)
+    return _assemble(parts, n, n_resumed + len(todo), n_resumed, opened)
 
 
-def _assemble(parts: list[dict], n: int, n_batches: int, n_resumed: int) -> Ensemble:
-    layouts = [p["layout"] for p in parts if p["layout"] is not None]
+def _submit_all(client, func, x, todo, seed, batched, reduce, store, window, progress):
+    """Run the batches ``todo`` ([(start, stop)]) with at most ``window`` in flight, taken in
+    submission order (no default dask client needed); each result is written to the store and
+    released as it arrives. Returns the parts (summaries only)."""
+    from collections import deque
+
+    keep = store is not None
+    queue = deque(todo)
+    started = time.monotonic()
+    parts = []
+
+    def submit():
+        start, stop = queue.popleft()
+        return client.submit(
+            _run_batch, func, x[start:stop], start, seed, batched, reduce, keep, pure=False
+        )
+
+    running = deque(submit() for _ in range(min(window, len(queue))))
+    while running:
+        future = running.popleft()
+        part = future.result()
+        future.release()
+        if queue:
+            running.append(submit())
+        if store is not None:
+            start = part["start"]
+            rows = x[start : start + len(part["errors"])]
+            store.write(start, part["values"], part["layout"], part["errors"], rows)
+        part["values"] = None  # the summaries are kept, the full outputs are in the store
+        parts.append(part)
+        if progress:
+            _progress(len(parts), len(todo), started)
+    return parts
+
+
+def _assemble(parts: list[dict], n: int, n_batches: int, n_resumed: int, store) -> Ensemble:
+    layouts = [p["reduced_layout"] for p in parts if p["reduced_layout"] is not None]
     layout = layouts[0] if layouts else OutputLayout((), (), {})
     for other in layouts:
         if other.shape != layout.shape:
@@ -359,15 +393,17 @@ def _assemble(parts: list[dict], n: int, n_batches: int, n_resumed: int) -> Ense
     for part in parts:
         b = len(part["errors"])
         rows = slice(part["start"], part["start"] + b)
-        if part["layout"] is not None:
-            values[rows] = part["values"]
+        if part["reduced_layout"] is not None:
+            values[rows] = part["reduced"]
         error[rows] = part["errors"]
     if not layouts:
         error[error == ""] = "ConfigError: no output"
     da = layout.wrap(values, ("sample",), {"sample": np.arange(n)})
     da.name = layout.name
     da.attrs = {"units": layout.units, "long_name": layout.long_name}
-    return Ensemble(da, error.astype(str), n_batches, n_resumed)
+    return Ensemble(
+        da, error.astype(str), n_batches, n_resumed, None if store is None else store.path
+    )
 
 
 def evaluate_model(func: Callable, x: np.ndarray, *, client=None, batch_size=None, store=None):
