@@ -12,9 +12,10 @@ rank the groups per point.
 
 Dataset: ``S1``, ``ST`` and their bounds over (``group``, ``location``) as the drivers give them
 (plus ``loo_error`` etc. for pce); ``ranking(location, rank)`` the groups by decreasing ST;
-``ranking_probability(location)`` the share of bootstrap replicates (pce) in which that whole
+``ranking_probability(location)`` the share of bootstrap replicates in which that whole
 ordering holds and ``first_probability(group, location)`` the share in which each group ranks
-first (NaN for sobol, whose driver does not keep its replicates); the samples as
+first (both methods: the PCE's bootstrap coefficients, the pick-freeze bootstrap replicates;
+NaN with bootstrap = 0); the samples as
 ``sample_input(sample, input)`` and ``sample_peak(sample, location)`` [m/s²]. Attributes: the
 method, evaluations, ``n_failed``, ``set_ups`` (launches prepared in this process: 0 when a
 cluster ran them) and the base case's name.
@@ -128,8 +129,12 @@ def run_sensitivity(case: SensitivityCase, *, client=None) -> xr.Dataset:
             bootstrap=case.bootstrap,
             confidence=case.confidence,
             failed=failed,
+            replicates=True,
         )
         names = list(ds["group"].values)
+        if case.bootstrap:
+            replicates = ds["ST_replicates"].transpose("bootstrap", "group", "location").values
+        ds = ds.drop_vars(["S1_replicates", "ST_replicates"], errors="ignore")
         x, peaks = design.x, values
     st = ds["ST"].transpose("group", "location").values
     ranking, probability, first = source_ranking(st, names, replicates)

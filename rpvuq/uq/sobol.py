@@ -177,6 +177,7 @@ def sobol_analyse(
     interval: str = "percentile",
     aggregate: Sequence[str] = AGGREGATED_DIMS,
     failed: np.ndarray | None = None,
+    replicates: bool = False,
 ) -> xr.Dataset:
     """Indices and bounds from the outputs at a :func:`sobol_sample` design.
 
@@ -189,15 +190,23 @@ def sobol_analyse(
     bootstrap, confidence, interval :
         Replicates (0: no bounds), 1 − α, "percentile" or "bca".
     aggregate : dims aggregated when present in the output.
+    replicates : bool
+        Add the bootstrap replicates themselves, ``S1_replicates`` and ``ST_replicates`` over
+        (``bootstrap``, ``input`` or ``group``, output dims): what the bounds are quantiles of,
+        for statistics of several indices together (the probability that an ordering holds).
     """
     from rpvuq.uq.outputs import as_output_matrix
 
     check_confidence(confidence, interval, bootstrap)
     values, layout = as_output_matrix(y, design.x.shape[0])
-    return _analyse(design, values, layout, bootstrap, confidence, interval, aggregate, failed)
+    return _analyse(
+        design, values, layout, bootstrap, confidence, interval, aggregate, failed, replicates
+    )
 
 
-def _analyse(design, values, layout, bootstrap, confidence, interval, aggregate, failed):
+def _analyse(
+    design, values, layout, bootstrap, confidence, interval, aggregate, failed, replicates=False
+):
     bad = ~np.all(np.isfinite(values), axis=1)
     if failed is not None:
         bad |= failed
@@ -218,6 +227,9 @@ def _analyse(design, values, layout, bootstrap, confidence, interval, aggregate,
     est = {"S1": np.empty((k, m)), "ST": np.empty((k, m))}
     if bootstrap:
         est.update({f"{s}_{b}": np.empty((k, m)) for s in ("S1", "ST") for b in ("low", "high")})
+    kept = (
+        {s: np.empty((bootstrap, k, m)) for s in ("S1", "ST")} if replicates and bootstrap else {}
+    )
     agg_sums = {}  # name -> accumulated (R, k, cells) or (R, cells)
     reps = max(bootstrap, n if interval == "bca" else 0, 1)
     chunk = max(1, _MEMORY // (reps * (k + 1)))
@@ -242,6 +254,8 @@ def _analyse(design, values, layout, bootstrap, confidence, interval, aggregate,
                 for name, part in (("var", var @ mat), ("S1", vs @ mat), ("ST", vt @ mat)):
                     agg_sums[(key, name)] = agg_sums.get((key, name), 0) + part
             mom[key] = ratio
+        for s, reps in kept.items():
+            reps[:, :, cols] = mom["boot"][s]
         if bootstrap:
             for s in ("S1", "ST"):
                 jack = mom["jack"][s] if interval == "bca" else None
@@ -278,9 +292,17 @@ def _analyse(design, values, layout, bootstrap, confidence, interval, aggregate,
         "interval": interval,
     }
     present = tuple(d for d in layout.dims if d in aggregate)
-    return indices_dataset(
+    ds = indices_dataset(
         est, design.labels, design.dim, layout, confidence, aggregated, present, attrs
     )
+    for s, reps in kept.items():
+        da = layout.wrap(reps, ("bootstrap", design.dim), {design.dim: list(design.labels)})
+        da.attrs = {
+            "units": "1",
+            "long_name": f"bootstrap replicates of the {s} index of {layout.long_name}",
+        }
+        ds[f"{s}_replicates"] = da
+    return ds
 
 
 def sobol(
@@ -297,6 +319,7 @@ def sobol(
     client=None,
     batch_size: int | None = None,
     store=None,
+    replicates: bool = False,
 ) -> xr.Dataset:
     """Sobol first-order and total indices of ``func`` with bootstrap bounds.
 
@@ -321,6 +344,9 @@ def sobol(
         None: evaluate ``func`` in-process on the whole design. Else run it in batches on dask
         (:func:`rpvuq.uq.ensemble.run_ensemble`, ``batched=True``): a Client, an address, or
         (with only ``store``) a local cluster; failed samples are dropped and counted.
+    replicates : bool
+        Add the bootstrap replicates ``S1_replicates``, ``ST_replicates`` (see
+        :func:`sobol_analyse`).
 
     Returns
     -------
@@ -333,4 +359,6 @@ def sobol(
     values, layout, failed = evaluate_model(
         func, design.x, client=client, batch_size=batch_size, store=store
     )
-    return _analyse(design, values, layout, bootstrap, confidence, interval, aggregate, failed)
+    return _analyse(
+        design, values, layout, bootstrap, confidence, interval, aggregate, failed, replicates
+    )

@@ -92,12 +92,17 @@ def test_a_linear_source_carries_the_whole_variance(tmp_path):
 def test_sobol_ranks_the_group_that_moves_the_peak_first(tmp_path):
     """A categorical input without effect (both categories the same) in ``global`` and the
     amplitude in ``track_unevenness``: Sobol puts track_unevenness first at every point and
-    the inert group's total index is 0 (its swaps change nothing, exactly)."""
+    the inert group's total index is 0 (its swaps change nothing, exactly), in every bootstrap
+    replicate too, so the ordering's probability is 1."""
     method = 'name = "sobol"\nsamples = 8\nbootstrap = 20'
     ds = run_case(_case(tmp_path, [AMPLITUDE, INERT], method))
     assert ds.attrs["evaluations"] == 8 * (2 + 2)
     assert np.all(ds["ranking"].sel(rank=1).values == "track_unevenness")
     np.testing.assert_allclose(ds["ST"].sel(group="global").values, 0.0, atol=1e-12)
+    # every bootstrap replicate keeps ST(global) = 0 < ST(track): the ordering holds in all
+    np.testing.assert_array_equal(ds["ranking_probability"].values, 1.0)
+    np.testing.assert_array_equal(ds["first_probability"].sel(group="track_unevenness"), 1.0)
+    assert "ST_replicates" not in ds
 
 
 def test_the_case_is_checked_when_it_is_read(tmp_path):

@@ -92,6 +92,25 @@ def test_grouped_indices_of_an_additive_function():
         assert variable.attrs["units"] and variable.attrs["long_name"]
 
 
+def test_replicates_are_what_the_bounds_are_quantiles_of():
+    """replicates=True returns the bootstrap replicates: their 2.5 % and 97.5 % quantiles (numpy's
+    linear rule, the bounds' own) are the percentile bounds to round-off, per output; their
+    mean sits near the estimate (within the bounds)."""
+    design = sobol_sample(ISHIGAMI_PROBLEM, 256, seed=3)
+    y = ishigami(design.x)
+    y2 = np.column_stack([y, y**2])
+    ds = sobol_analyse(design, y2, bootstrap=300, replicates=True)
+    for name in ("S1", "ST"):
+        reps = ds[f"{name}_replicates"]
+        assert reps.dims == ("bootstrap", "input", "output") and reps.shape == (300, 3, 2)
+        low, high = np.quantile(reps.values, [0.025, 0.975], axis=0)
+        np.testing.assert_allclose(low, ds[f"{name}_low"].values, rtol=1e-12, atol=1e-15)
+        np.testing.assert_allclose(high, ds[f"{name}_high"].values, rtol=1e-12, atol=1e-15)
+        mean = reps.mean("bootstrap").values
+        assert np.all((ds[f"{name}_low"].values <= mean) & (mean <= ds[f"{name}_high"].values))
+    assert "ST_replicates" not in sobol_analyse(design, y2, bootstrap=300)
+
+
 def test_outputs_over_time_and_their_aggregated_indices():
     """y(t) = cos(t) x1 + sin(t) x2 (x uniform on [0, 1], DataArray over 'time'): per step
     S1_x1(t) = cos² t, and the variance-weighted aggregate Σ cos² / Σ (cos² + sin²) = 1/n_t Σ
