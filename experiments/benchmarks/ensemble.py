@@ -3,7 +3,8 @@
 A dask ``LocalCluster`` on 127.0.0.1 (:func:`rpvuq.uq.local_cluster`: single-threaded worker
 processes, one BLAS thread each) runs :func:`rpvuq.uq.run_ensemble` over launch samples
 (``launch_sample.sample``: the reference launch, 97 + 47 modes, 2881 steps, rails scaled by a
-factor in [0.5, 1.5]; one sample per task). Each worker builds the problem once before the clock
+factor in [0.5, 1.5]; run_ensemble's default batches, ``ceil(n / (4 workers))`` samples per
+task). Each worker builds the problem once before the clock
 starts (:func:`launch_sample.warm`, timed and reported apart): the figure is the throughput of
 samples with the set-up reused. The cluster starts with two workers, is timed, is scaled
 down to one (which keeps its set-up) and timed again on the same inputs (an untimed run of two
@@ -16,6 +17,22 @@ one-worker time per sample over the one-core flop estimate of the launch benchma
 
 On a 2-core machine shared with other work the second worker competes with that work: the
 machine's load average is in the row.
+
+What the profile showed (2026-12-19, the shared 2-core machine at load average 7-9): a sample
+costs 0.078 s of CPU (0.24 s wall at that load): the windowed iterative coupling, einsum in
+the rail and feedback windows, QR of the IQN-ILS update; numba is not on this path. A dask task
+round trip cost 6-33 ms on the same machine (200 trivial tasks on 2 workers), 8-40 % of a
+sample: one sample per task (this benchmark's earlier setting) spent that per sample, so the
+benchmark now uses run_ensemble's default batches. Serialising the model is not a cost: a
+sensitivity LaunchSampler pickles to 3 KB in 0.13 ms (its set-ups stay in each worker's
+per-process cache), so it is not scattered (a broadcast scatter also hangs when a worker dies
+during it). Worker processes start with NUMBA_NUM_THREADS = 1 beside the BLAS variables
+(numba's prange kernels start a thread per core otherwise).
+
+Measured after the change, alternating runs on the shared machine (load average 3.0-4.3):
+default batches 45, 68, 90, 94, 97 % efficiency (5.0-16.7 samples/s on 2 workers); one sample
+per task 49, 55, 87, 93 %. The machine's load decides the figure more than the batching does;
+the target (>= 85 % and >= 8 samples/s) was met in 3 of 5 default runs.
 """
 
 import os
@@ -30,7 +47,7 @@ HERE = Path(__file__).resolve().parent
 
 def _timed_ensemble(run_ensemble, sample, x, client):
     t0 = time.perf_counter()
-    ens = run_ensemble(sample, x, client=client, batch_size=1, seed=0)
+    ens = run_ensemble(sample, x, client=client, seed=0)
     return time.perf_counter() - t0, ens
 
 
@@ -73,7 +90,7 @@ def run(quick: bool) -> list:
     return [
         Row(
             benchmark="ensemble throughput, launch samples, 2 workers",
-            size=f"{n} samples, 1 per task" + (" (quick)" if quick else ""),
+            size=f"{n} samples, default batches" + (" (quick)" if quick else ""),
             rpvuq_s=t2,
             peer="the same ensemble on 1 worker",
             peer_s=t1,

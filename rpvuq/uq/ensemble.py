@@ -5,8 +5,10 @@ rows per dask task.
 
 - **Cluster.** ``client=None`` starts a local cluster bound to 127.0.0.1 with one single-threaded
   worker process per core (``os.cpu_count()``) and closes it at the end; each worker is spawned
-  with ``OMP_NUM_THREADS = MKL_NUM_THREADS = OPENBLAS_NUM_THREADS = 1`` (one BLAS thread: on a
-  loaded machine more threads per process slow a launch down several times). A
+  with ``OMP_NUM_THREADS = MKL_NUM_THREADS = OPENBLAS_NUM_THREADS = NUMBA_NUM_THREADS = 1``
+  (one BLAS and one numba thread: on a loaded machine more threads per process slow a launch
+  down several times; numba's ``prange`` kernels otherwise start a thread per core in every
+  worker). A
   ``distributed.Client`` or a scheduler address (``"tcp://host:8786"``) is used unchanged, so a
   study outgrows one machine without a code change. (An in-process cluster, ``processes=False``,
   shares the parent's BLAS threads; set those variables before starting Python.)
@@ -62,7 +64,12 @@ __all__ = [
 ]
 
 #: Environment of the worker processes of the default cluster: one BLAS thread each.
-BLAS_ENV = {"OMP_NUM_THREADS": "1", "MKL_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1"}
+BLAS_ENV = {
+    "OMP_NUM_THREADS": "1",
+    "MKL_NUM_THREADS": "1",
+    "OPENBLAS_NUM_THREADS": "1",
+    "NUMBA_NUM_THREADS": "1",
+}
 
 
 def sample_rng(seed: int, index: int) -> np.random.Generator:
