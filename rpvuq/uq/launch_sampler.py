@@ -40,7 +40,7 @@ import numpy as np
 import xarray as xr
 
 from rpvuq.config import SensitivityCase, case_to_dict
-from rpvuq.errors import ConfigError
+from rpvuq.errors import ConfigError, RpvuqError
 from rpvuq.excitation import psd_models, unevenness
 from rpvuq.excitation.kl_expansion import karhunen_loeve
 from rpvuq.excitation.rail_profiles import HermiteGridProfile, RailSet
@@ -139,6 +139,11 @@ class LaunchSampler:
         Set-ups prepared by this object in this process.
     x, peaks : list of ndarray
         What this object evaluated in this process (per call).
+    errors : list of str
+        ``"TypeName: message"`` of each sample the launch refused or could not solve (an
+        :class:`~rpvuq.errors.RpvuqError`: a variant the models refuse, no convergence, a
+        numerical fault): its peaks are NaN (the drivers leave it out and count it); other
+        exceptions (bugs) propagate.
     """
 
     def __init__(self, case: SensitivityCase):
@@ -156,6 +161,7 @@ class LaunchSampler:
         self.builds = 0
         self.x: list[np.ndarray] = []
         self.peaks: list[np.ndarray] = []
+        self.errors: list[str] = []
         self.locations = None
 
     @property
@@ -168,7 +174,7 @@ class LaunchSampler:
 
     def __getstate__(self):  # what a dask worker receives: no set-ups, no records
         state = dict(self.__dict__)
-        state.update(x=[], peaks=[], builds=0)
+        state.update(x=[], peaks=[], errors=[], builds=0)
         return state
 
     def values(self, row) -> dict:
@@ -240,13 +246,23 @@ class LaunchSampler:
 
     def __call__(self, x) -> xr.DataArray:
         x = np.atleast_2d(np.asarray(x, dtype=float))
-        rows = []
+        rows: list = []
         for row in x:
-            ds = self.run(row)
+            try:
+                ds = self.run(row)
+            except RpvuqError as exc:  # recorded, its peaks NaN: the drivers count it
+                self.errors.append(f"{type(exc).__name__}: {exc}")
+                rows.append(None)
+                continue
             peak = np.abs(ds["combined_acceleration"]).max("time")
             self.locations = peak["location"].values
             rows.append(peak.values)
-        peaks = np.stack(rows)
+        if self.locations is None:
+            raise ConfigError(
+                f"every sample of the batch failed; the first: {self.errors[-len(x)]}"
+            )
+        width = len(self.locations)
+        peaks = np.stack([np.full(width, np.nan) if r is None else r for r in rows])
         self.x.append(x)
         self.peaks.append(peaks)
         return xr.DataArray(

@@ -17,8 +17,9 @@ ordering holds and ``first_probability(group, location)`` the share in which eac
 first (both methods: the PCE's bootstrap coefficients, the pick-freeze bootstrap replicates;
 NaN with bootstrap = 0); the samples as
 ``sample_input(sample, input)`` and ``sample_peak(sample, location)`` [m/s²]. Attributes: the
-method, evaluations, ``n_failed``, ``set_ups`` (launches prepared in this process: 0 when a
-cluster ran them) and the base case's name.
+method, evaluations, ``n_failed`` (launches refused or not solved, left out; ``first_error`` the
+first one's message when this process ran it), ``set_ups`` (launches prepared in this process: 0
+when a cluster ran them) and the base case's name.
 """
 
 import numpy as np
@@ -177,6 +178,7 @@ def run_sensitivity(case: SensitivityCase, *, client=None) -> xr.Dataset:
             base_case=case.base.name,
             evaluations=int(ds.attrs.get("n_evaluations", x.shape[0])),
             set_ups=int(sampler.builds),
+            first_error=sampler.errors[0] if sampler.errors else "",
             n_failed=int(ds.attrs.get("n_failed", 0)),
             duration=float("nan"),
         )

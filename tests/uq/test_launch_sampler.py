@@ -150,6 +150,19 @@ def test_the_rail_field_is_a_group_of_standard_normal_inputs(tmp_path):
     assert ds.attrs["evaluations"] == 8 and np.all(np.isfinite(ds["ST"].values))
 
 
+def test_a_variant_the_launch_refuses_is_recorded_not_raised(tmp_path):
+    """An exit velocity the case file accepts but the launch's time-step accuracy rule refuses
+    (1.5 m sine rails at 2 ms: v <= 1.5 / (6 * 2e-3) = 125 m/s): that sample's peaks are NaN
+    and its error names the key; the other sample is its variant's run."""
+    speed = 'key = "motion.exit_velocity"\ngroup = "global"\ndist = "unif"\nbounds = [40, 200]'
+    sampler = LaunchSampler(_case(tmp_path, [speed]))
+    peaks = sampler(np.array([[50.0], [180.0]])).values
+    assert np.all(np.isfinite(peaks[0])) and np.all(np.isnan(peaks[1]))
+    assert len(sampler.errors) == 1 and "solver.time_step" in sampler.errors[0]
+    expected = _peak(run_case(sampler.base.with_values({"motion.exit_velocity": 50.0})))
+    np.testing.assert_allclose(peaks[0], expected, rtol=1e-12, atol=0)
+
+
 def test_inputs_are_checked_against_the_base_case(tmp_path):
     normal = 'key = "motion.exit_velocity"\ngroup = "global"\ndist = "norm"\nbounds = [38, 1]'
     with pytest.raises(ConfigError, match=r"motion\.exit_velocity = -1e\+300.*truncnorm"):
