@@ -49,8 +49,10 @@ from rpvuq.study.registry import numerical_faults
 
 __all__ = ["CACHE_SIZE", "LEVEL_SOURCES", "LaunchSampler", "input_kind", "rail_field_expansion"]
 
-#: Set-ups kept per process (the most recent ones).
-CACHE_SIZE = 2
+#: Set-ups kept per process (the most recent ones): one, because :meth:`LaunchSampler.order`
+#: makes rows with equal structural values neighbours, and a set-up of the bundled six-source
+#: launch holds several hundred MB (the full study of experiments/uq peaked at 2.75 GB with two).
+CACHE_SIZE = 1
 #: Sources whose ``scale`` is a level on a prepared set-up.
 LEVEL_SOURCES = ("track_unevenness", "initial_transient", "release", "engine")
 _LEVEL_KEY = re.compile(r"sources\.([a-z_]+)\.scale")
