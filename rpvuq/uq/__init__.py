@@ -8,6 +8,7 @@ Samplers and analysers come in pairs (:func:`sobol_sample` / :func:`sobol_analys
 from rpvuq.uq.bootstrap import INTERVALS, bootstrap_interval
 from rpvuq.uq.ensemble import BLAS_ENV, Ensemble, local_cluster, run_ensemble, sample_rng
 from rpvuq.uq.lars import lar_order, ols_path
+from rpvuq.uq.maintenance import SegmentBasis, analyse_maintenance, run_maintenance, segment_basis
 from rpvuq.uq.outputs import AGGREGATED_DIMS
 from rpvuq.uq.pce import (
     MAX_DEGREE,
@@ -55,6 +56,7 @@ __all__ = [  # noqa: RUF022 (grouped by module)
     # the launch sensitivity and rail-maintenance studies
     "LaunchSampler",
     "SegmentBasis",
+    "analyse_maintenance",
     "run_maintenance",
     "segment_basis",
     "run_sensitivity",

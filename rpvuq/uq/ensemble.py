@@ -38,6 +38,7 @@ and a fixed output shape; a batched model (``batched=True``) is ``func(x_batch) 
 or a DataArray with a ``sample`` dimension, deterministic in its inputs.
 """
 
+import logging
 import math
 import os
 import sys
@@ -52,6 +53,9 @@ import xarray as xr
 from rpvuq.errors import ConfigError
 from rpvuq.uq.ensemble_store import EnsembleStore, open_outputs
 from rpvuq.uq.outputs import OutputLayout, as_output_matrix
+
+#: Batches done and the time left (the command line shows it on a terminal).
+_log = logging.getLogger(__name__)
 
 __all__ = [
     "BLAS_ENV",
@@ -386,6 +390,13 @@ def _submit_all(client, func, x, todo, seed, batched, reduce, store, window, pro
         parts.append(part)
         if progress:
             _progress(len(parts), len(todo), started)
+        elapsed = time.monotonic() - started
+        _log.info(
+            "ensemble: %d of %d batches done, %.0f s left",
+            len(parts),
+            len(todo),
+            elapsed / len(parts) * (len(todo) - len(parts)),
+        )
     return parts
 
 

@@ -174,8 +174,26 @@ def test_sobol_on_a_cluster_equals_in_process(clients):
 
 
 def test_progress_line(clients, capsys):
-    run_ensemble(noisy, np.zeros((6, 2)), batch_size=2, client=clients[1], progress=True)
+    import logging
+
+    said = []
+
+    class Keep(logging.Handler):
+        def emit(self, record):
+            said.append(record.getMessage())
+
+    logger, handler = logging.getLogger("rpvuq.uq.ensemble"), Keep(logging.INFO)
+    level = logger.level
+    logger.addHandler(handler)
+    logger.setLevel(logging.INFO)
+    try:
+        run_ensemble(noisy, np.zeros((6, 2)), batch_size=2, client=clients[1], progress=True)
+    finally:
+        logger.removeHandler(handler)
+        logger.setLevel(level)
     assert "batches 3/3" in capsys.readouterr().err
+    # the same progress reaches the rpvuq logger (which rpvuq run shows on a terminal)
+    assert len(said) == 3 and said[-1] == "ensemble: 3 of 3 batches done, 0 s left"
 
 
 def test_bad_arguments(clients):
