@@ -20,7 +20,7 @@ from rpvuq.config import MAX_SWEEP_RUNS, SweepCase, load_case
 from rpvuq.errors import ConfigError
 from rpvuq.study import launch, run_case
 from rpvuq.study.sweep import envelope
-from rpvuq.vsi.toy_bodies import toy_launcher, toy_vehicle
+from tests.toy_launch import TOY_LAUNCH, use_toy_models
 
 BEAM_CASE = (
     Path(__file__).resolve().parents[2]
@@ -28,23 +28,6 @@ BEAM_CASE = (
     / "beam"
     / "simply_supported_moving_force.toml"
 )
-
-TOY_LAUNCH = """
-[case]
-kind = "launch"
-name = "toy"
-[rails]
-kind = "sine"
-amplitude = 1e-3
-wavelength = 1.5
-[contact]
-stiffness = 2e7
-[solver]
-time_step = 2e-3
-vehicle_modes = 10
-launcher_modes = 6
-tolerance = 1e-5
-"""
 
 
 def _write(folder: Path, name: str, text: str) -> Path:
@@ -55,10 +38,7 @@ def _write(folder: Path, name: str, text: str) -> Path:
 
 @pytest.fixture
 def toy_models(monkeypatch):
-    bodies = {"launcher": toy_launcher(), "vehicle": toy_vehicle()}
-    monkeypatch.setattr(
-        launch, "load_model", lambda name: bodies["launcher" if name == "launcher" else "vehicle"]
-    )
+    use_toy_models(monkeypatch)
 
 
 def test_scenario_envelope_equals_the_scenario_study(tmp_path, toy_models):
