@@ -50,10 +50,17 @@ from rpvuq.excitation.release_brake import BrakeHistory, KelvinVoigtBrake, brake
 from rpvuq.excitation.release_flight import free_flight
 from rpvuq.excitation.release_options import ReleaseBodies, ReleaseOptions, ReleaseRecord
 from rpvuq.excitation.thrust_curve import G
-from rpvuq.excitation.transient import _damping, band_limit
-from rpvuq.fe.dofs import UZ
+from rpvuq.excitation.transient import (
+    _check_basis,
+    _damping,
+    band_limit,
+    rigid_x_vector,
+    rocket_vector,
+)
+from rpvuq.fe.assembly import assemble
+from rpvuq.fe.dofs import DOFS_PER_NODE, UZ
 
-__all__ = ["QuasiStaticArm", "early_release", "quasi_static_arm"]
+__all__ = ["QuasiStaticArm", "RunArm", "early_release", "quasi_static_arm", "separation_time"]
 
 
 class QuasiStaticArm:
@@ -84,14 +91,14 @@ class QuasiStaticArm:
         from rpvuq.excitation.release import _setup
 
         self.setup, self.names, self.r_z = _setup(bodies, options, record)
-        mass, phi = self.setup.system.mass, bodies.basis.shapes
         self.omega = bodies.basis.omega
-        self.phi = phi
-        self.gamma_rpv = phi.T @ (mass @ self.setup.r_x_rpv)
-        self.gamma_x = phi.T @ (mass @ self.setup.r_x)
-        self.gamma_z = phi.T @ (mass @ self.r_z) if options.gravity else np.zeros(phi.shape[1])
-        self.phi_r = phi.T @ self.setup.e_r
-        self.mass_fraction = float(self.gamma_rpv @ self.gamma_x) / self.setup.m_rpv
+        self.phi = bodies.basis.shapes
+        s = self.setup
+        vectors = _arm_vectors(self.phi, s.system.mass, s.r_x, s.r_x_rpv, self.r_z, s.e_r)
+        self.gamma_rpv, self.gamma_x, self.gamma_z, self.phi_r = vectors
+        if not options.gravity:
+            self.gamma_z = np.zeros(self.phi.shape[1])
+        self.mass_fraction = float(self.gamma_rpv @ self.gamma_x) / s.m_rpv
 
     def load(self, acceleration, thrust):
         """Modal load ``f = φ_r F − Γ_x a − Γ_z g`` [N], shape (m, n) for arrays of n times."""
@@ -102,6 +109,94 @@ class QuasiStaticArm:
     def arm_force(self, acceleration, thrust):
         """``N = −Γ_rpvᵀ f`` [N] under the acceleration [m/s²] and thrust [N], shape (n,)."""
         return -(self.gamma_rpv @ self.load(acceleration, thrust))
+
+
+def _arm_vectors(phi, mass, r_x, r_x_rpv, r_z, e_r):
+    """``Γ_rpv, Γ_x, Γ_z, φ_r`` of the held modes ``phi`` (m columns), each shape (m,)."""
+    return (
+        phi.T @ (mass @ r_x_rpv),
+        phi.T @ (mass @ r_x),
+        phi.T @ (mass @ r_z),
+        phi.T @ e_r,
+    )
+
+
+class RunArm:
+    """The arms' x force along the run from the RPV+shuttle alone (no free RPV needed).
+
+    The same quasi-static force as :class:`QuasiStaticArm` (bit for bit: the same vectors from
+    the same assembled mass matrix), for callers that need the separation time before the free
+    RPV and its modes exist (the initial transient ends there).
+
+    Parameters
+    ----------
+    rpv_shuttle : BodyModel
+        The RPV+shuttle, held along x at its thrust point.
+    basis : ModalBasis
+        Its held modes on the rails (no rigid-body modes), mass-normalised.
+    n_rpv_dofs : int
+        Number of the RPV's dofs: the first dofs of ``rpv_shuttle`` (the free RPV's numbering),
+        in [1, n_dof).
+    gravity : bool
+        Gravity on (the sag's x share, ``Γ_rpvᵀΓ_z g``, as in :class:`ReleaseOptions`).
+    rocket_point : str or sequence of str, optional
+        Where the thrust acts (:func:`~rpvuq.excitation.transient.rocket_vector`).
+    """
+
+    def __init__(self, rpv_shuttle, basis, n_rpv_dofs, *, gravity=True, rocket_point=None):
+        _check_basis(basis, rpv_shuttle, "basis")
+        n_dof = rpv_shuttle.structure.n_dof
+        if not (isinstance(n_rpv_dofs, (int, np.integer)) and 0 < n_rpv_dofs < n_dof):
+            raise ConfigError(f"n_rpv_dofs = {n_rpv_dofs!r}: accepted an integer in [1, {n_dof})")
+        mass = assemble(rpv_shuttle.structure).mass
+        r_x = rigid_x_vector(n_dof)
+        r_x_rpv = r_x.copy()
+        r_x_rpv[int(n_rpv_dofs) :] = 0.0
+        r_z = np.zeros(n_dof)
+        r_z[UZ::DOFS_PER_NODE] = 1.0
+        e_r = rocket_vector(rpv_shuttle, rocket_point)
+        vectors = _arm_vectors(basis.shapes, mass, r_x, r_x_rpv, r_z, e_r)
+        self.gamma_rpv, self.gamma_x, self.gamma_z, self.phi_r = vectors
+        if not gravity:
+            self.gamma_z = np.zeros(basis.n_modes)
+
+    load = QuasiStaticArm.load
+    arm_force = QuasiStaticArm.arm_force
+
+
+def separation_time(arm, motion, *, t_from, t_contact, dt):
+    """When the RPV leaves the arms before brake contact [s], or ``None`` (on the brake).
+
+    ``None`` if the arms still push the RPV at ``t_contact`` (``N > 0``: the release is on the
+    brake, :func:`~rpvuq.excitation.release.simulate_release`); else the first zero of ``N(t)``
+    after ``t_from``, found as :func:`early_release` finds it (the same float).
+
+    Parameters
+    ----------
+    arm : RunArm or QuasiStaticArm
+        The arms' force ``arm_force(a, F)`` [N].
+    motion : object
+        ``acceleration(t)`` [m/s²] and ``thrust_force(t)`` [N] of launch times [s].
+    t_from, t_contact : float
+        First motion and brake contact [s], ``t_from < t_contact``.
+    dt : float
+        Search grid [s] (the launch's sample interval), > 0.
+
+    Raises
+    ------
+    ConfigError
+        As :func:`early_release`: never pressed at ``t_from``, or pressed again before contact.
+    """
+    if not (np.isfinite(t_from) and np.isfinite(t_contact) and t_contact > t_from):
+        raise ConfigError(
+            f"t_from = {t_from!r}, t_contact = {t_contact!r}: accepted finite, t_contact > t_from"
+        )
+    if not (np.isfinite(dt) and dt > 0.0):
+        raise ConfigError(f"dt = {dt!r}: accepted > 0 s")
+    t_c = np.array([float(t_contact)])
+    if float(arm.arm_force(motion.acceleration(t_c), motion.thrust_force(t_c))[0]) > 0.0:
+        return None
+    return _separation(arm, motion, float(t_from), float(t_contact), dt)[0]
 
 
 def quasi_static_arm(bodies, acceleration, thrust, *, options=None, record=None) -> float:
@@ -195,7 +290,6 @@ def early_release(
     """
     from rpvuq.excitation.release import ReleaseResponse, _project, _sample_times
     from rpvuq.excitation.release_band import check_release_band
-    from rpvuq.fe.assembly import assemble
 
     brake = KelvinVoigtBrake() if brake is None else brake
     options = ReleaseOptions() if options is None else options

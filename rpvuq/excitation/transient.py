@@ -151,6 +151,10 @@ class TransientResponse:
         The analysis band [Hz] (``None``: ``acceleration`` is the raw history).
     formulation : str
         ``"free"`` or ``"held"``.
+    t_end : float
+        The end of the response [s], as asked (``t_end`` of :func:`initial_transient`; the last
+        sample ``time[-1]`` is at or up to ``dt`` before it): brake contact, or the RPV's
+        separation from the arms when that comes first (:mod:`rpvuq.excitation.release_early`).
     """
 
     time: np.ndarray
@@ -168,6 +172,7 @@ class TransientResponse:
     acceleration_raw: np.ndarray
     band_hz: float | None
     formulation: str
+    t_end: float = float("nan")
 
     def to_dataset(self, source: str = "initial_transient"):
         """The response as an ``xarray.Dataset`` (dims ``source``, ``location``, ``time``).
@@ -175,8 +180,8 @@ class TransientResponse:
         Variables: ``acceleration(source, location, time)`` [m/s²] (band-limited),
         ``acceleration_raw(source, location, time)`` [m/s²], ``thrust(time)`` [N],
         ``frame_acceleration(time)`` [m/s²], ``restraint_force(time)`` [N]; attrs
-        ``break_time`` [s], ``band_hz`` [Hz] (-1: no band), ``formulation``. Every variable
-        carries ``units`` and ``long_name``.
+        ``break_time`` [s], ``band_hz`` [Hz] (-1: no band), ``formulation``, ``t_end`` [s]. Every
+        variable carries ``units`` and ``long_name``.
         """
         import xarray as xr
 
@@ -213,6 +218,7 @@ class TransientResponse:
                 "break_time": self.break_time,
                 "band_hz": -1.0 if self.band_hz is None else float(self.band_hz),
                 "formulation": self.formulation,
+                "t_end": float(self.t_end),
             },
         )
         ds["time"].attrs.update(units="s", long_name="time since ignition")
@@ -576,7 +582,10 @@ def initial_transient(
     dt : float
         Sample interval [s] (default 0.2 ms), ``<= t_end``.
     t_end : float, optional
-        Last time [s] (default: the profile's exit time if it has a run length, else its t_end).
+        Last time [s] (default: the profile's exit time if it has a run length, else its t_end):
+        the samples are ``k dt <= t_end``. The launch study passes brake contact, or the RPV's
+        separation from the arms if it comes first (after it the RPV is off the shuttle and
+        this model no longer holds it; :mod:`rpvuq.excitation.release_early`).
     rocket_point : str or sequence of str, optional
         Point(s) the thrust acts at, sharing it equally (default: see :func:`rocket_vector`; the
         thrust point itself gives no vibration input while the pin holds).
@@ -695,6 +704,7 @@ def initial_transient(
         acceleration_raw=raw,
         band_hz=band,
         formulation=formulation,
+        t_end=t_end,
     )
 
 

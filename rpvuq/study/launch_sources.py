@@ -6,8 +6,13 @@ mode sets, the thrust profile, the clock) and returns the source's z acceleratio
 points on the clock, shape ``(n_location, n_time)`` [m/s²], band-limited to the analysis band:
 
 - ``initial_transient`` (:func:`rpvuq.excitation.transient.initial_transient`, free
-  formulation): from firing to brake contact, zero after (the release carries on from the
-  quasi-static state at contact);
+  formulation): the RPV+shuttle from firing until the RPV leaves it, zero after: to brake
+  contact, or to the separation ``t_s`` when a thrust-driven run decelerates before the brake
+  (:func:`separation_time`, computed first: the quasi-static arm force along the run, a few
+  ms of arithmetic; after ``t_s`` the RPV is off the arms and this model no longer describes
+  it). The release carries on from the quasi-static state at contact or at ``t_s``: the
+  transient's vibration about that state at the hand-over is not carried into the release
+  (as at brake contact), and nothing of the RPV+shuttle is counted after it;
 - ``release`` (:func:`rpvuq.excitation.release.simulate_release`, free formulation): zero before
   brake contact, then the braking shuttle, the RPV leaving the arms at t* and its free flight;
   or, when a thrust-driven run decelerates before the brake (rockets burnt out, low exit
@@ -18,7 +23,8 @@ points on the clock, shape ``(n_location, n_time)`` [m/s²], band-limited to the
   jointly, :meth:`rpvuq.spectral.response.RandomResponse.realise`);
 - ``rocket_exhaust`` (:func:`rpvuq.excitation.exhaust.exhaust_response`): the same, only while the
   rockets burn (the thrust curve's end), zero after; its expected peak is that of the response
-  started from rest at firing.
+  started from rest at firing. An early separation does not end it (:data:`EXHAUST_AFTER_RELEASE`,
+  :func:`exhaust_random_response`).
 
 The band: the transients' Butterworth band limit at ``band_hz`` (their mode sets reach at least
 2 ``band_hz``: the arms' force vanishing as a step at t* excites every free-RPV mode with an
@@ -40,17 +46,29 @@ from rpvuq.excitation.release import (
     ReleaseRecord,
     simulate_release,
 )
-from rpvuq.excitation.release_early import early_release, quasi_static_arm
+from rpvuq.excitation.release_early import (
+    RunArm,
+    early_release,
+    quasi_static_arm,
+)
+from rpvuq.excitation.release_early import separation_time as _first_separation
 from rpvuq.excitation.transient import initial_transient
-from rpvuq.fe.dofs import UZ
+from rpvuq.fe.dofs import DOFS_PER_NODE, UZ
 
 __all__ = [
+    "EXHAUST_AFTER_RELEASE",
     "engine_random_response",
     "exhaust_random_response",
     "initial_transient_history",
     "random_history",
     "release_history",
+    "separation_time",
 ]
+
+EXHAUST_AFTER_RELEASE = "exposed_until_burn_out"
+"""What the rocket exhaust does after an early separation (the Dataset's
+``rocket_exhaust_after_release``): it keeps loading the RPV until the rockets burn out
+(:func:`exhaust_random_response`)."""
 
 
 def _on_clock(time, values, start_index, n_time):
@@ -62,8 +80,60 @@ def _on_clock(time, values, start_index, n_time):
     return out
 
 
+def _rpv_dofs(setup):
+    """The RPV's dofs in the RPV+shuttle: the free RPV's (when loaded) or the ``rpv`` part's,
+    which must be the first nodes (the free RPV's numbering, :mod:`rpvuq.models.body`)."""
+    if getattr(setup, "free_body", None) is not None:
+        return DOFS_PER_NODE * int(setup.free_body.structure.n_nodes)
+    body = setup.vehicle_body
+    part = np.asarray(body.parts.get("rpv", ()), dtype=int)
+    if part.size == 0 or not np.array_equal(np.sort(part), np.arange(part.size)):
+        raise ConfigError(
+            f"models.rpv_shuttle: {body.name!r} needs an 'rpv' part of its first nodes (the free "
+            "RPV's numbering) for the arms' force on the RPV along a thrust-driven run"
+        )
+    return DOFS_PER_NODE * int(part.size)
+
+
+def separation_time(setup):
+    """When the RPV leaves the arms before brake contact [s] (launch time), or ``None``.
+
+    Only a thrust-driven run (``motion.profile = "thrust"``) can separate early: when its
+    quasi-static arm force at brake contact is ``<= 0`` (the rockets burnt out and the run
+    decelerates), the first zero of the arm force after first motion
+    (:func:`rpvuq.excitation.release_early.separation_time`, the same float that
+    :func:`release_history` finds). It needs only the RPV+shuttle and its held modes, so the
+    initial transient, computed before the release, ends there whether the release is on or
+    not. ``None`` for a constant-acceleration run or a release on the brake.
+    """
+    profile = setup.thrust_profile
+    if setup.motion is not profile:
+        return None
+    arm = RunArm(setup.vehicle_body, setup.transient_basis, _rpv_dofs(setup))
+    clock = setup.clock
+    try:
+        return _first_separation(
+            arm, profile, t_from=clock.first_motion, t_contact=clock.brake_contact, dt=clock.dt
+        )
+    except ConfigError as exc:
+        raise _in_case_words(setup, exc) from exc
+
+
+def _in_case_words(setup, exc):
+    motion = setup.case.motion
+    return ConfigError(
+        f"motion.profile = 'thrust' with motion.exit_velocity = "
+        f"{float(motion.exit_velocity):g} m/s: the RPV leaves the arms before the brake "
+        f"and {exc} (motion.profile = 'constant_acceleration' takes any exit velocity)"
+    )
+
+
 def initial_transient_history(setup, spec):
     """The initial transient on the clock, and its kernel result.
+
+    The RPV+shuttle from firing to ``min(brake contact, separation)``: the separation
+    (:func:`separation_time`) is found first; after it the RPV is off the arms, and the release
+    source carries it on from the quasi-static state there (module docstring).
 
     Parameters
     ----------
@@ -73,10 +143,13 @@ def initial_transient_history(setup, spec):
     Returns
     -------
     history : ndarray, shape (n_location, n_time)
-        [m/s²], ``spec.scale`` times the band-limited response from firing to brake contact.
+        [m/s²], ``spec.scale`` times the band-limited response on the samples ``k dt <= t_end``
+        (``response.t_end``: brake contact, or the separation), zero after.
     response : TransientResponse
     """
     clock = setup.clock
+    t_s = separation_time(setup)
+    t_end = clock.brake_contact if t_s is None else min(clock.brake_contact, t_s)
     out_dofs = [setup.vehicle_body.point_dof(name, UZ) for name in setup.locations]
     response = initial_transient(
         setup.vehicle_body,
@@ -84,7 +157,7 @@ def initial_transient_history(setup, spec):
         setup.thrust_profile,
         free_basis=setup.free_x_basis,
         dt=clock.dt,
-        t_end=clock.brake_contact,
+        t_end=t_end,
         output_dofs=out_dofs,
         output_names=setup.locations,
         band_hz=clock.band_hz,
@@ -150,12 +223,7 @@ def release_history(setup, spec):
                 record=record,
             )
         except ConfigError as exc:
-            motion = setup.case.motion
-            raise ConfigError(
-                f"motion.profile = 'thrust' with motion.exit_velocity = "
-                f"{float(motion.exit_velocity):g} m/s: the RPV leaves the arms before the brake "
-                f"and {exc} (motion.profile = 'constant_acceleration' takes any exit velocity)"
-            ) from exc
+            raise _in_case_words(setup, exc) from exc
     if response is None:
         contact = BrakeContact(
             contact_velocity=v_c,
