@@ -44,6 +44,9 @@ Schema (every variable with ``units`` and ``long_name``; z up; ``location`` in
   ``brake_contact``, ``release`` (NaN with the release source off) and ``burn_end`` [s],
   ``release_kind`` (``"at_brake"``, ``"before_brake"`` or ``"none"``), ``release_arm_force``
   (the arms' x force at the release) and ``release_contact_arm_force`` (at brake contact) [N],
+  ``initial_transient_end`` [s] (brake contact, or the separation when it comes first; NaN
+  with the source off), ``rocket_exhaust_end`` [s] (burn-out within the clock) and
+  ``rocket_exhaust_after_release`` (``"exposed_until_burn_out"``; ``"none"`` with it off),
   ``vsi_start`` [s] (the VSI run's first sample: first motion, or firing for a thrust-driven
   run, which holds the vehicle until the pin breaks),
   ``band_hz`` and ``band_low_hz`` (0) of the analysis band, ``mode_cutoff_hz`` of the transient
@@ -60,6 +63,7 @@ import xarray as xr
 from rpvuq.constants import WHEELS
 from rpvuq.errors import RpvuqError
 from rpvuq.spectral.maximax import maximax_psd
+from rpvuq.study.launch_sources import EXHAUST_AFTER_RELEASE
 from rpvuq.study.launch_srs import (
     interpolate_log,
     load_qualification_psd,
@@ -461,6 +465,8 @@ def launch_dataset(setup, problem, response, histories, levels, spectra=None) ->
         ),
     }
     release = setup.kernel_results.get("release")
+    transient = setup.kernel_results.get("initial_transient")
+    exhaust = "rocket_exhaust" in sources
     attrs = {
         "case_name": case.name,
         "case_kind": case.kind,
@@ -474,6 +480,9 @@ def launch_dataset(setup, problem, response, histories, levels, spectra=None) ->
             float(release.contact_arm_force) if release else float("nan")
         ),
         "burn_end": float(clock.burn_end),
+        "initial_transient_end": float(transient.t_end) if transient else float("nan"),
+        "rocket_exhaust_end": float(clock.burn_duration) if exhaust else float("nan"),
+        "rocket_exhaust_after_release": EXHAUST_AFTER_RELEASE if exhaust else "none",
         "band_low_hz": 0.0,
         "band_hz": float(clock.band_hz),
         "mode_cutoff_hz": float(case.analysis.mode_cutoff_hz),

@@ -256,7 +256,25 @@ def engine_random_response(setup, spec, analysis):
 
 def exhaust_random_response(setup, spec, analysis):
     """The rocket exhaust's random response over 0–``band_hz`` while the rockets burn, from rest
-    at firing; the thrust is the scaled thrust curve's peak."""
+    at firing; the thrust is the scaled thrust curve's peak.
+
+    It acts to burn-out (``clock.burn_end``) whatever the release does, also after an early
+    separation (:data:`EXHAUST_AFTER_RELEASE`; the Dataset's ``rocket_exhaust_end`` and
+    ``rocket_exhaust_after_release``). The exposure is the exhaust's pressure field at the
+    RPV's surface, set by where the surface is relative to the rockets, not by whether the arms
+    still push it: the separation happens in the thrust's tail-off, where the thrust has fallen
+    to the run's resistance, and until burn-out the RPV barely moves away from the shuttle that
+    carries the rockets. On the bundled case at 36 m/s (thrust-driven) the separation is at
+    0.79502 s and burn-out at 0.8 s: in those 4.98 ms the RPV leads the shuttle by 3.5 µm in x
+    (``∫ (V(t_s) − V) dt``, the shuttle decelerating at up to 0.57 m/s²) and falls 0.12 mm in z
+    (``½ g Δt²``, no lift), while the exhaust's source sits 1 m aft of the surface and no patch
+    is nearer than 0.5 m (:mod:`rpvuq.excitation.exhaust`): the intensity ``∝ 1/r²`` changes by
+    at most ``2 Δr / r`` = 5e-4, so the RPV stays in the same field and is kept exposed. Two
+    approximations remain, both small or conservative: the level is the stationary one of the
+    peak thrust (21.99 kN), while the real thrust there is 240 N falling to 0, and over those
+    last ms the response is that of the RPV+shuttle's modes (``transient_basis``) rather than
+    the free RPV's, 0.6 % of the 0.8 s the source acts.
+    """
     profile = setup.thrust_profile
     exhaust = RocketExhaust(
         thrust=float(profile.thrust.peak * profile.thrust_scale),

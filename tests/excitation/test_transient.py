@@ -535,3 +535,30 @@ def test_band_limit_of_a_step_from_rest():
     assert y[0] == pytest.approx(0.5 + 0.5 * h0, abs=1e-6)  # the taps at and before the jump
     assert y[-1] == pytest.approx(1.0, abs=1e-6)
     assert band_limit(x, 1e-4, 200.0)[0] == pytest.approx(1.0, abs=1e-9)
+
+
+def test_an_early_end_cuts_the_record_and_leaves_the_raw_history_before_it():
+    """t_end off the grid (the RPV's separation in the launch study): samples k dt <= t_end,
+    t_end recorded, and the raw (causal) history on those samples is the longer run's, to the
+    round-off of the modal recursion."""
+    masses, _, body = _chain4()
+    prof = ThrustProfile(
+        ThrustCurve([0.0, 0.02, 1.0], [0.0, 12e3, 12e3]),
+        mass=sum(masses),
+        pin_strength=7e3,
+        static_friction=0.0,
+        t_end=0.5,
+    )
+    basis = body.modes(n_modes=3)
+    dt, t_cut = 1e-4, 0.0637251
+    long = initial_transient(body, basis, prof, dt=dt, t_end=0.1, output_dofs=[0], band_hz=None)
+    short = initial_transient(body, basis, prof, dt=dt, t_end=t_cut, output_dofs=[0])
+    assert short.t_end == t_cut and long.t_end == 0.1
+    assert short.time[-1] <= t_cut < short.time[-1] + dt
+    assert short.time.size == 638
+    n = short.time.size
+    scale = float(np.abs(long.acceleration_raw).max())
+    np.testing.assert_allclose(
+        short.acceleration_raw, long.acceleration_raw[:, :n], rtol=0, atol=1e-12 * scale
+    )
+    assert short.to_dataset().attrs["t_end"] == t_cut
