@@ -10,7 +10,9 @@ exit velocity burns out before the brake and decelerates; the RPV then leaves th
 contact, when they stop pushing it (``release`` < ``brake_contact``, ``release_kind =
 "before_brake"``; :mod:`rpvuq.excitation.release_early`), and the clock still runs to
 ``after`` past contact. The release time comes from the release source (the Dataset's
-``release`` attribute), the other events from this clock. Samples are
+``release`` attribute), the other events from this clock; the initial transient ends at the
+separation then (``initial_transient_end``, :func:`rpvuq.study.launch_sources.separation_time`)
+and the rocket exhaust still acts to ``burn_end``. Samples are
 ``k dt`` with ``dt`` the case's ``solver.time_step``, so every source's history shares them.
 
 With ``motion.profile = "thrust"`` the VSI run is already on this clock (t = 0 at ignition, held
