@@ -16,11 +16,15 @@ zero when ``a`` does, i.e. when the tailing-off thrust falls below the resistanc
 separates — the **early release** (``kind = "before_brake"``):
 
 - the separation time ``t_s`` is the first zero of ``N`` after ``t_from`` (first motion), found
-  on the sample grid and refined by Brent's method on the continuous ``N(t)``;
+  on the sample grid and refined by Brent's method on the continuous ``N(t)``
+  (:func:`separation_time` finds the same float without the free RPV, from
+  :class:`RunArm`: the launch study ends the RPV+shuttle's initial transient there);
 - the state at ``t_s`` is the quasi-static one, moving rigidly with the run's velocity
-  ``V(t_s)``; it is projected onto the free RPV's modes exactly as at a release on the brake
-  (frame of the RPV's centre of mass, less the part ``lift_fraction`` of the sag; module
-  docstring of :mod:`rpvuq.excitation.release`, "Projection", "Gravity at release");
+  ``V(t_s)`` (the initial transient's vibration about it is not carried over: the hand-over is
+  that of the release on the brake at contact); it is projected onto the free RPV's modes
+  exactly as at a release on the brake (frame of the RPV's centre of mass, less the part
+  ``lift_fraction`` of the sag; module docstring of :mod:`rpvuq.excitation.release`,
+  "Projection", "Gravity at release");
 - the free RPV then vibrates from the projected state (arms' force removed at once or ramped off
   over ``release_duration``; "Free flight"), band-limited to ``band_hz`` with the history before
   ``t_s`` taken as zero (the steady state on the arms), exactly as the release on the brake does
