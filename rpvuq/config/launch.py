@@ -107,11 +107,19 @@ class LaunchModelsSpec:
     free_rpv : str
         The RPV after release (bundled ``"free_rpv"``, default, or a model file): its nodes are
         the vehicle's first nodes (used by the ``release`` source only).
+    vehicle_damping_ratio : float or None
+        Modal damping ratio of every mode of the vehicle [-], in [0, 0.5]: the RPV+shuttle on
+        its contacts, free along x and on its rails (VSI, transients, engine, exhaust) and the
+        free RPV after release. None (default): the model's own (0.04 in every bundled model).
+    launcher_damping_ratio : float or None
+        The same for the launcher's modes (None: the model's own, 0.04 bundled).
     """
 
     vehicle: str
     launcher: str
     free_rpv: str = "free_rpv"
+    vehicle_damping_ratio: float | None = None
+    launcher_damping_ratio: float | None = None
 
 
 @dataclass(frozen=True)
@@ -325,6 +333,9 @@ _LAUNCH_CONTACT_KEYS = {
 }
 _LAUNCH_ITERATIVE_KEYS = ("tolerance", "max_iterations", "relaxation", "accelerator", "window")
 _BUNDLED_BODIES = BUNDLED_MODELS
+#: Modal damping ratios a case accepts (physical structures: a few per cent; 0.5 is far past
+#: any of them and well inside the modal models' [0, 1)).
+_DAMPING_RATIO = Real(0.0, 0.5)
 
 
 def _read_launch_models(data: Any, base_dir: Path, info: CaseInfo) -> LaunchModelsSpec:
@@ -332,6 +343,8 @@ def _read_launch_models(data: Any, base_dir: Path, info: CaseInfo) -> LaunchMode
         "vehicle": (_LAUNCH_MODEL_NAME, "rpv_shuttle"),
         "launcher": (_LAUNCH_MODEL_NAME, "launcher"),
         "free_rpv": (_LAUNCH_MODEL_NAME, "free_rpv"),
+        "vehicle_damping_ratio": (_DAMPING_RATIO, None),
+        "launcher_damping_ratio": (_DAMPING_RATIO, None),
     }
     values = read_table({} if data is None else data, "models", rules)
     for key in ("vehicle", "launcher", "free_rpv"):
@@ -482,7 +495,8 @@ class LaunchCase(Case):
 
         [case]     kind = "launch", name (letters, digits, _ - .)
         [models]   vehicle = "rpv_shuttle" | model file; launcher = "launcher" | model file |
-                   "rigid"
+                   "rigid"; vehicle_damping_ratio, launcher_damping_ratio in [0, 0.5] = the
+                   model's own (0.04 bundled)
         [motion]   profile = "constant_acceleration" | "thrust"; exit_velocity in [1, 200] [m/s]
                    = 40; run_length in (0, 16 - wheel span] [m] = 16 - wheel span;
                    inertia_load = false
@@ -638,11 +652,7 @@ class LaunchCase(Case):
         scenario = self.contact.scenario
         return {
             "case": self.case.to_dict(),
-            "models": {
-                "vehicle": self.models.vehicle,
-                "launcher": self.models.launcher,
-                "free_rpv": self.models.free_rpv,
-            },
+            "models": {key: value for key, value in vars(self.models).items() if value is not None},
             "motion": motion,
             "contact": {
                 "scenario": scenario if isinstance(scenario, str) else list(scenario),

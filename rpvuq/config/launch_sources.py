@@ -24,10 +24,12 @@ Keys, defaults and ranges (the kernels' defaults; units in brackets)::
                                 PSD times scale²), file = bundled base PSD (a CSV of the
                                 data/engine format, relative to the case file), low_hz = 5 in
                                 [0, 100] [Hz], seed = 0 (>= 0)
-    [sources.rocket_exhaust]    enabled, efficiency = 0.006 in (0, 0.1], exhaust_velocity =
-                                2200 in (0, 1e4] [m/s], directivity = 1 in (0, 8], correlation =
-                                "diffuse" | "exponential" (correlation_length [m] > 0) |
-                                "full" | "propagating" | "independent", seed = 1 (>= 0)
+    [sources.rocket_exhaust]    enabled, scale = 1 in [0, 100] (factor on the amplitude, as
+                                the engine's), efficiency = 0.006 in (0, 0.1],
+                                exhaust_velocity = 2200 in (0, 1e4] [m/s], directivity = 1
+                                in (0, 8], correlation = "diffuse" | "exponential"
+                                (correlation_length [m] > 0) | "full" | "propagating" |
+                                "independent", seed = 1 (>= 0)
     [analysis]                  band_hz = 500 in (0, 2000] [Hz] (the band 0-band_hz of every
                                 source), max_frequency_hz = 2 band_hz (the mode cut-off of the
                                 transient and random sources, >= 2 band_hz), peak_method =
@@ -155,9 +157,11 @@ class EngineSpec:
 @dataclass(frozen=True)
 class RocketExhaustSpec:
     """``[sources.rocket_exhaust]``: jet noise on the RPV surface while the rockets burn
-    (:func:`rpvuq.excitation.exhaust.exhaust_response`) and a seeded realisation."""
+    (:func:`rpvuq.excitation.exhaust.exhaust_response`) and a seeded realisation; ``scale``
+    multiplies its amplitude (history, RMS and expected peak; the pressure PSD times scale²)."""
 
     enabled: bool = False
+    scale: float = 1.0
     efficiency: float = 0.006
     exhaust_velocity: float = 2200.0
     directivity: float = 1.0
@@ -198,6 +202,7 @@ _RULES = {
         "seed": (_SEED, 0),
     },
     "rocket_exhaust": {
+        "scale": _SCALE,
         "efficiency": (Real(0.0, 0.1, lo_open=True), 0.006),
         "exhaust_velocity": (Real(0.0, 1e4, lo_open=True, unit="m/s"), 2200.0),
         "directivity": (Real(0.0, 8.0, lo_open=True), 1.0),

@@ -5,10 +5,12 @@ it with :mod:`rpvuq.vsi.launch_coupling`:
 
 - bodies: :func:`rpvuq.models.load_model` of ``models.vehicle`` / ``models.launcher`` (bundled names
   or model files; ``launcher = "rigid"`` runs without launcher flexibility);
-- vehicle modes on the contacts of ``contact.scenario`` (4 % modal damping): contact springs
+- vehicle modes on the contacts of ``contact.scenario`` (the model's modal damping, 4 % in the
+  bundled models, or ``models.vehicle_damping_ratio``; the free RPV's too): contact springs
   (``contact.method = "springs"``, the default) or rigid contacts by the large-mass method
-  (``"large_mass"``, ``contact.mass_ratio``; its large-mass modes undamped); launcher modes (4 %),
-  each with ``solver.*_modes`` or the cut-off ``solver.*_max_frequency``;
+  (``"large_mass"``, ``contact.mass_ratio``; its large-mass modes undamped); launcher modes (4 %
+  or ``models.launcher_damping_ratio``), each with ``solver.*_modes`` or the cut-off
+  ``solver.*_max_frequency``;
 - motion: the rear wheels start at x = 0 and the front wheels reach the launcher's end (x = 16 m)
   after ``run_length`` (default and largest accepted: 16 m less the wheel span, so that no wheel
   runs past the launcher's end onto ground that is not there) at ``motion.exit_velocity``; uniformly
@@ -84,6 +86,7 @@ contact: ``contact_method`` with ``contact_stiffness`` (springs) or ``contact_ma
 ``sweep`` case kind does the same from a file (:mod:`rpvuq.study.sweep`).
 """
 
+import dataclasses
 import functools
 import logging
 import math
@@ -140,10 +143,20 @@ _check_case = check_case
 def launch_bodies(case):
     """The vehicle and launcher :class:`~rpvuq.models.body.BodyModel` (launcher None if rigid)."""
     _check_case(case)
-    vehicle = load_model(case.models.vehicle)
+    vehicle = _damped(load_model(case.models.vehicle), case.models.vehicle_damping_ratio)
     rigid = case.models.launcher == "rigid" or not case.sources.launcher_feedback.enabled
-    launcher = None if rigid else load_model(case.models.launcher)
+    launcher = None
+    if not rigid:
+        launcher = _damped(load_model(case.models.launcher), case.models.launcher_damping_ratio)
     return vehicle, launcher
+
+
+def _damped(body, damping_ratio):
+    """``body`` with the modal damping ratio ``damping_ratio`` [-] of every mode (the body
+    itself for None: the model's own)."""
+    if damping_ratio is None:
+        return body
+    return dataclasses.replace(body, damping_ratio=float(damping_ratio))
 
 
 def launch_motion(case, vehicle_body):
@@ -584,7 +597,9 @@ def prepare_launch(case, scenario=None) -> LaunchSetup:
         timings=timings,
     )
     setup.vsi = functools.partial(_vsi_run, setup)
-    free_body = load_model(case.models.free_rpv) if "release" in names else None
+    free_body = None
+    if "release" in names:
+        free_body = _damped(load_model(case.models.free_rpv), case.models.vehicle_damping_ratio)
     return prepare_sources(setup, free_body, stage)
 
 

@@ -66,7 +66,8 @@ class LaunchSetup:
     histories : dict
         ``initial_transient`` / ``release`` histories on the clock at level 1, (n_loc, n_time).
     random : dict
-        ``engine`` / ``rocket_exhaust`` :class:`~rpvuq.spectral.response.RandomResponse`.
+        ``engine`` / ``rocket_exhaust`` :class:`~rpvuq.spectral.response.RandomResponse` (the
+        exhaust's at scale 1: :meth:`run` applies ``sources.rocket_exhaust.scale`` as a level).
     kernel_results : dict
         The transient kernels' results (``TransientResponse``, ``ReleaseResponse``).
     spectra : dict
@@ -130,6 +131,9 @@ class LaunchSetup:
             See :mod:`rpvuq.study.launch_dataset`.
         """
         levels = _check_levels(self.sources, levels)
+        exhaust = self.case.sources.rocket_exhaust.scale  # the case's, on the response (1: none)
+        if exhaust != 1.0 and "rocket_exhaust" in self.random:
+            levels["rocket_exhaust"] = levels.get("rocket_exhaust", 1.0) * exhaust
         seeds = dict(seeds or {})
         problem, response = None, None
         spectra = {}

@@ -5,7 +5,8 @@
 kinds, by what it changes:
 
 - **level** (``sources.<name>.scale`` of ``track_unevenness``, ``initial_transient``,
-  ``release`` or ``engine``, whose base scale is not 0): a factor on one source's response,
+  ``release``, ``engine`` or ``rocket_exhaust``, whose base scale is not 0): a factor on one
+  source's response,
   ``LaunchSetup.run(levels=...)`` with ``level = value / base scale`` on a prepared set-up (the
   track unevenness level scales the rails: the VSI run is repeated on the set-up's models);
 - **rail field** (``rails.kl[k]``): the rails are the realisation
@@ -13,7 +14,8 @@ kinds, by what it changes:
   rails (:func:`rpvuq.excitation.kl_expansion.karhunen_loeve` of the base case's random-rail PSD
   and between-rail coherence, times ``sources.track_unevenness.scale``), run as
   ``LaunchSetup.run(rails=...)`` on a prepared set-up;
-- **structure**: every other key (exit velocity, contact scenario, stiffness and damping, pin
+- **structure**: every other key (exit velocity, contact scenario, stiffness and damping, the
+  modal damping ratios ``models.vehicle_damping_ratio`` / ``launcher_damping_ratio``, pin
   strength, the release's lift and timing, solver settings): it changes the models, the motion
   or a transient's history, so the launch is prepared again,
   :func:`rpvuq.study.launch.prepare_launch` of ``base.with_values(structural values)``.
@@ -54,7 +56,7 @@ __all__ = ["CACHE_SIZE", "LEVEL_SOURCES", "LaunchSampler", "input_kind", "rail_f
 #: launch holds several hundred MB (the full study of experiments/uq peaked at 2.75 GB with two).
 CACHE_SIZE = 1
 #: Sources whose ``scale`` is a level on a prepared set-up.
-LEVEL_SOURCES = ("track_unevenness", "initial_transient", "release", "engine")
+LEVEL_SOURCES = ("track_unevenness", "initial_transient", "release", "engine", "rocket_exhaust")
 _LEVEL_KEY = re.compile(r"sources\.([a-z_]+)\.scale")
 #: Station spacing of the rail field's realisations [m] (as the random rails').
 _RAIL_SPACING = 0.01

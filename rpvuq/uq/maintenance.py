@@ -160,15 +160,21 @@ def _stat_vars(prefix: str, summary: dict, what: str, case, dims=("location", "s
     }
 
 
-def run_maintenance(case: MaintenanceCase) -> xr.Dataset:
-    """Run a maintenance case (module docstring)."""
+def run_maintenance(case: MaintenanceCase, *, client=None) -> xr.Dataset:
+    """Run a maintenance case (module docstring).
+
+    ``client``: None evaluates the Sobol design in this process; a ``distributed.Client`` or a
+    scheduler address (``rpvuq run --scheduler ADDRESS``) evaluates it in batches on that
+    cluster, unchanged (:func:`rpvuq.uq.ensemble.run_ensemble`), with the same result. The
+    segment basis' launches (one set-up, one run per segment) stay in this process.
+    """
     if not isinstance(case, MaintenanceCase):
         raise ConfigError(f"case = {type(case).__name__}: expected a MaintenanceCase")
     basis, error, launches = segment_basis(case)
-    return analyse_maintenance(case, basis, error, launches)
+    return analyse_maintenance(case, basis, error, launches, client=client)
 
 
-def _indices(case, basis):
+def _indices(case, basis, client=None):
     """Sobol indices of the segment gains (None without gain uncertainty)."""
     if case.variation == 0:
         return None
@@ -191,17 +197,21 @@ def _indices(case, basis):
         bootstrap=case.bootstrap,
         confidence=case.confidence,
         interval=case.interval,
+        client=client,
     )
 
 
-def analyse_maintenance(case: MaintenanceCase, basis: SegmentBasis, error=0.0, launches=0):
+def analyse_maintenance(
+    case: MaintenanceCase, basis: SegmentBasis, error=0.0, launches=0, *, client=None
+):
     """The maintenance Dataset from a case's segment basis (no launch: matrix products only).
 
-    ``error`` and ``launches`` are the basis' superposition error and launch count (attrs).
+    ``error`` and ``launches`` are the basis' superposition error and launch count (attrs);
+    ``client`` as in :func:`run_maintenance` (the Sobol design's evaluations).
     """
     k, n_seg = len(basis.segments), case.n_segments
     locations = basis.locations
-    indices = _indices(case, basis)
+    indices = _indices(case, basis, client)
     rng = np.random.default_rng(case.seed)
     draws = _draws(case, rng, k)
     boot = np.random.default_rng(np.random.SeedSequence(case.seed).spawn(1)[0])

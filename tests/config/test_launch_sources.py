@@ -136,3 +136,16 @@ def test_qualification_psd_path(tmp_path):
     assert case.analysis.qualification_psd == tmp_path / "q.csv"
     again = parse_case(case_to_dict(case), base_dir=tmp_path)
     assert again.analysis == case.analysis
+
+
+def test_exhaust_scale_and_damping_ratios_read_and_round_trip():
+    case = _case({"rocket_exhaust": {"scale": 2.5}})
+    assert case.sources.rocket_exhaust.scale == 2.5 and _case().sources.rocket_exhaust.scale == 1
+    with pytest.raises(ConfigError, match=r"sources\.rocket_exhaust\.scale = 101"):
+        _case({"rocket_exhaust": {"scale": 101}})
+    data = case_to_dict(case)
+    assert "vehicle_damping_ratio" not in data["models"]  # None: the model's own
+    data["models"]["vehicle_damping_ratio"] = 0.1
+    again = parse_case(data)
+    assert again.models.vehicle_damping_ratio == 0.1 and again.models.launcher_damping_ratio is None
+    assert parse_case(case_to_dict(again)) == again

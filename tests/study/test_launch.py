@@ -432,3 +432,38 @@ def test_random_rails_scale_and_coherence_reach_the_field(monkeypatch):
             _case(rails={**base, key: value})
     with pytest.raises(ConfigError, match="rails"):
         _case(rails={"kind": "measured", "scale": 0.5})
+
+
+def test_damping_ratio_keys_default_to_the_models_own_bit_for_bit():
+    """The toy bodies carry 0.04, as the bundled ones: the keys set to 0.04 give the default
+    run (no key: the models' own bodies) bit for bit."""
+    default = launch.run_launch(_case())
+    keyed = launch.run_launch(
+        _case(models={"vehicle_damping_ratio": 0.04, "launcher_damping_ratio": 0.04})
+    )
+    for name in ("acceleration", "wheel_load", "rms_acceleration", "coupling_residual"):
+        np.testing.assert_array_equal(keyed[name].values, default[name].values)
+
+
+def test_damping_ratios_reach_the_modal_models():
+    """Modal damping D = diag(2 zeta omega) (no contact dashpot), the relative damping
+    2 zeta / omega, the launcher's zeta: the case's ratios, each body its own."""
+    case = _case(models={"vehicle_damping_ratio": 0.1, "launcher_damping_ratio": 0.02})
+    problem, _ = launch.launch_problem_of_case(case)
+    veh, lau = problem.vehicle, problem.launcher
+    np.testing.assert_array_equal(veh.damping, np.diag(2.0 * 0.1 * veh.omega))
+    elastic = veh.omega > 0  # the relative damping 2 zeta / omega of the elastic modes
+    assert 0 < elastic.sum() < veh.omega.size
+    np.testing.assert_array_equal(veh.relative_damping[elastic], 2.0 * 0.1 / veh.omega[elastic])
+    np.testing.assert_array_equal(veh.relative_damping[~elastic], 0.0)
+    np.testing.assert_array_equal(lau.zeta, np.full(lau.omega.size, 0.02))
+    vehicle, launcher = launch.launch_bodies(case)
+    assert (vehicle.damping_ratio, launcher.damping_ratio) == (0.1, 0.02)
+    assert _toy("vehicle").damping_ratio == 0.04  # the loaded model is left as it is
+
+
+@pytest.mark.parametrize("key", ["vehicle_damping_ratio", "launcher_damping_ratio"])
+@pytest.mark.parametrize("value", [-0.01, 0.51, "0.1", True])
+def test_damping_ratio_refused_out_of_range_naming_the_key(key, value):
+    with pytest.raises(ConfigError, match=rf"models\.{key}"):
+        _case(models={key: value})

@@ -61,3 +61,56 @@ def test_level_inputs_reuse_the_set_up_and_give_the_variants_launch():
         ds = run_case(variant)
         expected = np.abs(ds["combined_acceleration"]).max("time").values
         np.testing.assert_allclose(peaks, expected, rtol=0, atol=1e-6 * expected.max())
+
+
+def _sampler(base, inputs):
+    case = SensitivityCase.__new__(SensitivityCase)  # the sampler reads base and inputs only
+    object.__setattr__(case, "base", base)
+    object.__setattr__(case, "inputs", inputs)
+    return LaunchSampler(case)
+
+
+def _peaks(case):
+    return np.abs(run_case(case)["combined_acceleration"]).max("time").values
+
+
+def test_exhaust_scale_doubles_its_contribution_and_leaves_the_others():
+    """Scale 2 is a factor 2 on the exhaust's history, RMS and expected peak (exact in binary
+    arithmetic); every other source's history is bit for bit the same."""
+    base = _base()
+    one, two = run_case(base), run_case(base.with_values({"sources.rocket_exhaust.scale": 2.0}))
+    exhaust = {"source": "rocket_exhaust"}
+    for name in ("acceleration", "rms_acceleration", "peak_acceleration"):
+        np.testing.assert_array_equal(two[name].sel(exhaust).values, 2 * one[name].sel(exhaust))
+    assert float(np.abs(one["acceleration"].sel(exhaust)).max()) > 0
+    others = [s for s in one["source"].values if s != "rocket_exhaust"]
+    for name in ("acceleration", "rms_acceleration", "srs"):
+        np.testing.assert_array_equal(
+            two[name].sel(source=others).values, one[name].sel(source=others).values
+        )
+
+
+def test_exhaust_level_input_reuses_one_set_up():
+    base = _base()
+    inputs = (UncertainInput("sources.rocket_exhaust.scale", "rocket_exhaust", "unif", (0.5, 2)),)
+    sampler = _sampler(base, inputs)
+    assert sampler.kinds == ("level",) and sampler.level_of == ["rocket_exhaust"]
+    x = np.array([[1.7], [0.6]])
+    got = sampler(x).values
+    assert sampler.builds == 1
+    for row, peaks in zip(x, got, strict=True):  # base scale 1: the level is the value exactly
+        expected = _peaks(base.with_values({inputs[0].key: row[0]}))
+        np.testing.assert_array_equal(peaks, expected)
+
+
+def test_damping_input_rebuilds_and_gives_the_variants_launch():
+    """A damping ratio is structural: a set-up of its own, the sample the variant's launch bit
+    for bit (the same preparation of the same variant)."""
+    base = _base()
+    inputs = (UncertainInput("models.vehicle_damping_ratio", "global", "unif", (0.02, 0.08)),)
+    sampler = _sampler(base, inputs)
+    assert sampler.kinds == ("structure",)
+    got = sampler(np.array([[0.07]])).values[0]
+    assert sampler.builds == 1
+    np.testing.assert_array_equal(got, _peaks(base.with_values({inputs[0].key: 0.07})))
+    assert not np.array_equal(got, _peaks(base))  # the damping reached the response

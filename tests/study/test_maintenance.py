@@ -140,3 +140,27 @@ def test_bad_maintenance_cases_are_refused(tmp_path):
             _case(tmp_path).with_values({"base.case": str(tmp_path / "uni.toml")})
     with pytest.raises(ConfigError, match=r"segments\.length = 0\.1 is out of range"):
         _case(tmp_path, segments="length = 0.1")
+
+
+def test_on_a_cluster_the_result_is_the_in_process_one_bit_for_bit(tmp_path):
+    """``client=`` runs the Sobol design in batches on the cluster at that address, unchanged
+    (its workers still there, the batches ran there); the Dataset equals the in-process one."""
+    from distributed import Client
+
+    from rpvuq.uq import local_cluster
+
+    case = _case(tmp_path).with_values({"method.samples": 16, "method.draws": 256})
+    here = run_case(case)
+    cluster = local_cluster(n_workers=2, processes=False)
+    try:
+        with Client(cluster, set_as_default=False) as client:
+            workers = set(client.scheduler_info()["workers"])
+            there = run_case(case, client=cluster.scheduler_address)
+            assert set(client.scheduler_info()["workers"]) == workers
+        assert "run_batch" in cluster.scheduler.task_prefixes
+    finally:
+        cluster.close()
+    assert here.attrs == there.attrs and set(here.data_vars) == set(there.data_vars)
+    assert "segment_ST" in here
+    for name in here.data_vars:
+        np.testing.assert_array_equal(there[name].values, here[name].values, err_msg=name)
