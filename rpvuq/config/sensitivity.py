@@ -14,7 +14,10 @@ pick-freeze, any inputs) and the sample size. Keys::
     [[inputs]]   key = dotted key of the base case (required); group = a source name or
                  "global" (required); either dist = "unif" | "logunif" | "norm" | "lognorm" |
                  "triang" | "truncnorm" with bounds = [...] (the rpvuq.uq.space conventions), or
-                 values = [...] (categorical, sobol only; equally likely)
+                 values = [...] (categorical, sobol only; equally likely). E.g. a source's
+                 level sources.<name>.scale (any of the five with one, rocket_exhaust too),
+                 the modal damping models.vehicle_damping_ratio / launcher_damping_ratio,
+                 motion.exit_velocity, contact.stiffness
     [[inputs]]   key = "rails.kl": the rail field as Karhunen-Loeve coordinates, terms in
                  [1, 200] (required) standard normal inputs named rails.kl[0], rails.kl[1], ...
                  (the joint expansion of the six rails of the base case's random rails: its PSD
