@@ -467,3 +467,35 @@ def test_damping_ratios_reach_the_modal_models():
 def test_damping_ratio_refused_out_of_range_naming_the_key(key, value):
     with pytest.raises(ConfigError, match=rf"models\.{key}"):
         _case(models={key: value})
+
+
+@pytest.mark.filterwarnings("ignore:free_basis reaches:UserWarning")
+@pytest.mark.parametrize("zeta", [0.04, 0.08])
+def test_free_rpv_vibration_decays_at_the_case_damping(monkeypatch, zeta):
+    """After release the free RPV's elastic modes vibrate freely (uniform gravity loads no
+    elastic mode): for q'' + 2 zeta w q' + w² q = 0 the invariant V = q'² + 2 zeta w q q' + w² q²
+    obeys V' = -2 zeta w V exactly, so log V(t) / V(0) = -2 zeta w t; the release integrates
+    each step exactly, so the error is round-off accumulating over the steps (tolerance
+    10 n_steps eps = 1.3e-12 for the 596 steps; measured at most 2.3e-13)."""
+    from .toys import toy_model
+
+    monkeypatch.setattr(launch, "load_model", toy_model)
+    case = _case(
+        rails={"kind": "smooth"},
+        solver={"time_step": 5e-4, "coupling": "monolithic"},
+        sources={"launcher_feedback": False, "track_unevenness": False, "release": {"after": 0.3}},
+        analysis={"band_hz": 100.0},
+        models={"vehicle_damping_ratio": zeta},
+    )
+    setup = launch.prepare_launch(case)
+    assert setup.free_body.damping_ratio == zeta
+    response, basis = setup.kernel_results["release"], setup.free_basis
+    t = np.arange(response.q_free.shape[1]) * setup.clock.dt
+    elastic = np.flatnonzero(basis.omega > 0)
+    assert elastic.size >= 3
+    for k in elastic:
+        w, q, qd = basis.omega[k], response.q_free[k], response.qd_free[k]
+        v = qd**2 + 2 * zeta * w * q * qd + w**2 * q**2
+        assert v[0] > 0
+        deviation = np.abs(np.log(v / v[0]) + 2 * zeta * w * t).max()
+        assert deviation < 10 * t.size * np.finfo(float).eps, (k, deviation)
