@@ -75,7 +75,11 @@ largest), ``contact_active(wheel, time)`` (1/0), ``carrying(wheel)``, ``wheel_po
 ``maximax_psd(source, location, psd_frequency)`` and ``combined_maximax_psd`` (sliding windows of
 ``analysis.psd_window``), with margins against the case's qualification spectra. Attributes:
 the events ``firing``, ``first_motion``, ``brake_contact``,
-``release``, ``burn_end``, ``vsi_start`` [s], the band ``band_low_hz``/``band_hz`` and
+``release``, ``burn_end``, ``vsi_start`` [s]; how the RPV left the arms (``release_kind``:
+``"at_brake"``, or ``"before_brake"`` when a thrust-driven run decelerates before the brake,
+``release_arm_force``, ``release_contact_arm_force`` [N]) and where the sources on the shuttle
+end (``initial_transient_end``, ``rocket_exhaust_end`` [s], ``rocket_exhaust_after_release``);
+the band ``band_low_hz``/``band_hz`` and
 ``mode_cutoff_hz``, case name and kind, scenario, coupling, converged (1/0), iterations,
 time_step, the VSI run's duration [s] and n_steps, modes per body, exit velocity, and the
 contact: ``contact_method`` with ``contact_stiffness`` (springs) or ``contact_mass_ratio``
