@@ -279,7 +279,13 @@ def pressure_coherence(
     c = real("speed_of_sound", speed_of_sound, lo=0.0, lo_open=True)
     k = 2.0 * np.pi * f / c
     if correlation == "diffuse":
-        return np.sinc(k[None, None, :] * d[:, :, None] / np.pi)
+        # sin(k d)/(k d) is symmetric: evaluated once per patch pair (i < j), unit diagonal
+        i, j = np.triu_indices(p, 1)
+        rho = np.empty((p, p, f.size))
+        rho[i, j] = np.sinc(k[None, :] * d[i, j][:, None] / np.pi)
+        rho[j, i] = rho[i, j]
+        rho[np.arange(p), np.arange(p)] = 1.0
+        return rho
     if correlation == "propagating":
         if source_position is None:
             raise ConfigError("correlation = 'propagating' needs source_position (3 coordinates)")

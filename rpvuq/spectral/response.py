@@ -386,31 +386,32 @@ def _respond(
     )
 
 
-def _pair_integrals(omega, zeta, t, rows):
-    """For unit-mass modal oscillators ``h_j(τ) = e^{−ζ_jω_jτ} sin(ω_dj τ)/ω_dj``, ``j`` in
-    ``rows`` and all ``k``: the integrals ``∫₀ᵗ h_j h_k dτ`` and ``∫₀ᵗ ḣ_j ḣ_k dτ`` (closed
-    form, shape (len(rows), m, n_t + 1), the last column being t = ∞), and the products
-    ``h_j h_k``, ``ḣ_j ḣ_k`` at ``t``."""
+def _pair_integrals(omega, zeta, t, jp, kp):
+    """For unit-mass modal oscillators ``h_j(τ) = e^{−ζ_jω_jτ} sin(ω_dj τ)/ω_dj`` and the mode
+    pairs ``(jp[p], kp[p])``: the integrals ``∫₀ᵗ h_j h_k dτ`` and ``∫₀ᵗ ḣ_j ḣ_k dτ`` (closed
+    form, shape (n_pair, n_t + 1), the last column being t = ∞), and the products ``h_j h_k``,
+    ``ḣ_j ḣ_k`` at ``t`` (shape (2, n_pair, n_t)). All are symmetric in ``j, k``."""
     wd = omega * np.sqrt(1.0 - zeta**2)
     s_all = -zeta * omega + 1j * wd
-    sj = s_all[rows][:, None, None]
-    sk = s_all[None, :, None]
-    tt = np.append(t, np.inf)[None, None, :]
-    scale = -0.5 / (wd[rows][:, None] * wd[None, :])[..., None]
+    sj, sk = s_all[jp][:, None], s_all[kp][:, None]
+    scale = -0.5 / (wd[jp] * wd[kp])[:, None]
+    tt = t[None, :]
 
     def e(a):
+        # (e^{a t} - 1)/a at the finite times, -1/a at t = ∞ (Re a < 0)
+        out = np.empty((a.shape[0], t.size + 1), dtype=complex)
         with np.errstate(invalid="ignore", over="ignore"):
-            return np.where(np.isinf(tt), -1.0 / a, np.expm1(a * np.where(np.isinf(tt), 0, tt)) / a)
+            np.divide(np.expm1(a * tt), a, out=out[:, :-1])
+            np.divide(-1.0, a[:, 0], out=out[:, -1])
+        return out
 
     e1, e2 = e(sj + sk), e(sj + np.conj(sk))
     ii = scale * np.real(e1 - e2)
     jj = scale * np.real(sj * sk * e1 - sj * np.conj(sk) * e2)
-    tc = t[None, None, :]
-    ej, ek = np.exp(sj * tc), np.exp(sk * tc)
-    wdj, wdk = wd[rows][:, None, None], wd[None, :, None]
-    h = np.imag(ej) / wdj * np.imag(ek) / wdk
-    hd = np.imag(sj * ej) / wdj * np.imag(sk * ek) / wdk
-    return ii, jj, np.stack([h, hd])
+    ee = np.exp(s_all[:, None] * tt)  # each mode once, (m, n_t)
+    u = np.imag(ee) / wd[:, None]
+    ud = np.imag(s_all[:, None] * ee) / wd[:, None]
+    return ii, jj, np.stack([u[jp] * u[kp], ud[jp] * ud[kp]])
 
 
 def _start_from_rest_peak(moments, phi_out, omega, zeta, f, kind, duration, method, modal_input_at):
@@ -433,31 +434,33 @@ def _start_from_rest_peak(moments, phi_out, omega, zeta, f, kind, duration, meth
         phi = phi_out[:, idx]
         # exact white-noise (co)variances of modes j, k from rest: (S_jk/2) ∫₀ᵗ h_j h_k dτ, ...
         weight = np.einsum("oj,ok,jk->ojk", phi, phi, 0.5 * pair)
-        wk = w[:, None] * w[None, :]
         g = {zj: oscillator_from_rest(zj, w[z == zj][:, None] * t[None, :]) for zj in np.unique(z)}
         g2, q2 = np.empty((w.size, t.size)), np.empty((w.size, t.size))
         for zj, rows in g.items():
             g2[z == zj], q2[z == zj] = rows[2], 1.0 - rows[5] ** 2
         own = np.empty((w.size, t.size))  # each mode's own a0_jj(t)
-        block = max(1, int(_PAIR_ELEMENTS // (w.size * (t.size + 1))))
-        for start in range(0, w.size, block):
-            rows = np.arange(start, min(start + block, w.size))
-            ii, jj, hh = _pair_integrals(w, z, t, rows)  # (b, k, t): ∫hh, ∫ḣḣ; h h, ḣ ḣ (t)
-            wkb = wk[rows][..., None]
+        # every term is symmetric in (j, k): the pairs j <= k, those with j < k counted twice
+        jp_all, kp_all = np.triu_indices(w.size)
+        block = max(1, int(_PAIR_ELEMENTS // (t.size + 1)))
+        for start in range(0, jp_all.size, block):
+            jp, kp = jp_all[start : start + block], kp_all[start : start + block]
+            ii, jj, hh = _pair_integrals(w, z, t, jp, kp)  # (p, t): ∫hh, ∫ḣḣ; h h, ḣ ḣ (t)
+            wkp = (w[jp] * w[kp])[:, None]
             if n % 2 == 0:
-                a0, a2, d0, p0 = ii * wkb**n, jj * wkb**n, hh[0], n
+                a0, a2, d0, p0 = ii * wkp**n, jj * wkp**n, hh[0], n
             else:
-                a0, a2, d0, p0 = jj * wkb ** (n - 1), ii * wkb ** (n + 1), hh[1], n - 1
-            wb = weight[:, rows]
-            lam0 -= np.einsum("ojk,jkt->ot", wb, a0[..., -1:] - a0[..., :-1])
-            lam2 -= np.einsum("ojk,jkt->ot", wb, a2[..., -1:] - a2[..., :-1])
-            cov += 0.5 * np.einsum("ojk,jkt->ot", wb, d0 * wkb**p0)
+                a0, a2, d0, p0 = jj * wkp ** (n - 1), ii * wkp ** (n + 1), hh[1], n - 1
+            wb = weight[:, jp, kp] * np.where(jp == kp, 1.0, 2.0)[None, :]  # (o, p)
+            lam0 -= wb @ (a0[:, -1:] - a0[:, :-1])
+            lam2 -= wb @ (a2[:, -1:] - a2[:, :-1])
+            cov += 0.5 * (wb @ (d0 * wkp**p0))
             # bandwidth moment λ₁: pair terms of size sign·√|λ₀ λ₂| (exact for one mode),
             # built up with the modes' mean Michaelov ratio ...
-            c1 = np.sign(a0[..., -1]) * np.sqrt(np.abs(a0[..., -1] * a2[..., -1]))
-            grow = 1.0 - 0.5 * (g2[rows][:, None] + g2[None, :])
-            lam1 -= np.einsum("ojk,jk,jkt->ot", wb, c1, grow)
-            own[rows] = a0[np.arange(rows.size), rows, :-1]
+            c1 = np.sign(a0[:, -1]) * np.sqrt(np.abs(a0[:, -1] * a2[:, -1]))
+            grow = 1.0 - 0.5 * (g2[jp] + g2[kp])
+            lam1 -= (wb * c1[None, :]) @ grow
+            diagonal = jp == kp
+            own[jp[diagonal]] = a0[diagonal, :-1]
         lam0 = np.clip(lam0, 0.0, None)
         lam2 = np.clip(lam2, 0.0, None)
         # ... and q(t) never below the modes' own q_j(t) from rest mixed by their resonant
