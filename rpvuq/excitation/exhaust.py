@@ -279,10 +279,12 @@ def pressure_coherence(
     c = real("speed_of_sound", speed_of_sound, lo=0.0, lo_open=True)
     k = 2.0 * np.pi * f / c
     if correlation == "diffuse":
-        # sin(k d)/(k d) is symmetric: evaluated once per patch pair (i < j), unit diagonal
+        # sin(k d)/(k d) depends on the distance alone: evaluated once per distinct distance of
+        # the pairs i < j (a symmetric layout repeats many), then spread; unit diagonal
         i, j = np.triu_indices(p, 1)
+        distance, pair = np.unique(d[i, j], return_inverse=True)
         rho = np.empty((p, p, f.size))
-        rho[i, j] = np.sinc(k[None, :] * d[i, j][:, None] / np.pi)
+        rho[i, j] = np.sinc(k[None, :] * distance[:, None] / np.pi)[pair]
         rho[j, i] = rho[i, j]
         rho[np.arange(p), np.arange(p)] = 1.0
         return rho
