@@ -395,20 +395,21 @@ def _pair_integrals(omega, zeta, t, jp, kp):
     s_all = -zeta * omega + 1j * wd
     sj, sk = s_all[jp][:, None], s_all[kp][:, None]
     scale = -0.5 / (wd[jp] * wd[kp])[:, None]
-    tt = t[None, :]
+    ee = np.exp(s_all[:, None] * t[None, :])  # e^{s t} of each mode once, (m, n_t)
+    ej, ek = ee[jp], ee[kp]
 
-    def e(a):
-        # (e^{a t} - 1)/a at the finite times, -1/a at t = ∞ (Re a < 0)
+    def e(a, growth):
+        # (e^{a t} - 1)/a at the finite times (e^{a t} = e^{s_j t} e^{s_k t} or its conjugate
+        # pair: |e^{a t}| <= 1, so the error is round-off of the t = ∞ value), -1/a at t = ∞
         out = np.empty((a.shape[0], t.size + 1), dtype=complex)
-        with np.errstate(invalid="ignore", over="ignore"):
-            np.divide(np.expm1(a * tt), a, out=out[:, :-1])
-            np.divide(-1.0, a[:, 0], out=out[:, -1])
+        np.subtract(growth, 1.0, out=out[:, :-1])
+        out[:, :-1] /= a
+        np.divide(-1.0, a[:, 0], out=out[:, -1])
         return out
 
-    e1, e2 = e(sj + sk), e(sj + np.conj(sk))
+    e1, e2 = e(sj + sk, ej * ek), e(sj + np.conj(sk), ej * np.conj(ek))
     ii = scale * np.real(e1 - e2)
     jj = scale * np.real(sj * sk * e1 - sj * np.conj(sk) * e2)
-    ee = np.exp(s_all[:, None] * tt)  # each mode once, (m, n_t)
     u = np.imag(ee) / wd[:, None]
     ud = np.imag(s_all[:, None] * ee) / wd[:, None]
     return ii, jj, np.stack([u[jp] * u[kp], ud[jp] * ud[kp]])
