@@ -158,6 +158,28 @@ def test_coherence_models_are_positive_semidefinite(seed, f, length):
         assert np.linalg.eigvalsh(rho).min() > -1e-10
 
 
+@settings(max_examples=25, deadline=None)
+@given(st.integers(0, 2**32 - 1), st.integers(2, 6), st.floats(1.0, 2000.0))
+def test_diffuse_coherence_shared_per_distance_equals_the_pairwise_sinc(seed, n_side, f_top):
+    """The diffuse coherence is evaluated once per distinct patch distance and spread to the
+    pairs with it: it equals sin(kd)/(kd) evaluated for every pair (i, j) separately,
+    ``np.sinc(k d_ij / π)`` with k = 2πf/c, to 4 ε (|ρ| <= 1: round-off of one element), on a
+    regular grid of patches (many repeated distances) plus random points, at 64 frequencies
+    from 0; the diagonal is exactly 1 and the matrix exactly symmetric."""
+    rng = np.random.default_rng(seed)
+    g = np.arange(n_side, dtype=float) * 0.3
+    grid = np.stack(np.meshgrid(g, g, [0.65]), axis=-1).reshape(-1, 3)
+    x = np.vstack([grid, rng.uniform(-2, 2, (5, 3))])
+    f = np.linspace(0.0, f_top, 64)
+    rho = pressure_coherence(x, f, "diffuse")
+    d = np.linalg.norm(x[:, None, :] - x[None, :, :], axis=-1)
+    k = 2.0 * np.pi * f / 343.2
+    direct = np.sinc(k[None, None, :] * d[:, :, None] / np.pi)
+    np.testing.assert_allclose(rho, direct, rtol=0, atol=4 * np.finfo(float).eps)
+    np.testing.assert_array_equal(np.einsum("iif->if", rho), 1.0)
+    np.testing.assert_array_equal(rho, np.swapaxes(rho, 0, 1))
+
+
 def test_propagating_coherence_is_one_spherical_wave():
     """ "propagating": ρ_ij = e^{−ik(r_i − r_j)} — rank one, unit modulus, Hermitian, the phase of
     the path difference (hand value for two points at 1 m and 2 m from the source at 100 Hz:

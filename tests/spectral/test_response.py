@@ -313,3 +313,56 @@ def test_start_from_rest_moment_deficits_carry_the_kind_powers_of_omega(
             np.testing.assert_allclose(
                 seen[name][o], ref[o], rtol=1e-6, atol=1e-9 * scale, err_msg=f"{name}[{o}]"
             )
+
+
+@pytest.mark.parametrize("pair_elements", [None, 3 * 130])
+def test_start_from_rest_pair_sums_over_many_modes_against_lyapunov(
+    chain, monkeypatch, pair_elements
+):
+    """The from-rest deficit is summed over the mode pairs j <= k only (the terms are symmetric,
+    j < k counted twice), in blocks of pairs. Five-mode chain, force on mass 0, all five outputs,
+    correlated modes (one input drives all of them): λ₀(∞) − λ₀(t) = c (P∞ − P(t)) cᵀ and
+    E[y ẏ](t) = ½ c Ṗ(t) cᵀ with P(t) = P∞ − e^{At} P∞ e^{Aᵀt} (the modal-state Lyapunov
+    solution, no pair integral in it), rtol 1e-6 with atol 1e-9 of the stationary moment / of
+    the largest covariance (round-off of the sums scaled by their largest term; measured
+    3.7e-13 and 1.4e-12); with 3 pairs per block (the 15 pairs split over five blocks, each
+    block mixing diagonal and off-diagonal pairs) the result equals the one-block sum to 1e-12
+    of each output's largest value (measured 5.6e-16). Counting the j < k pairs once fails by
+    a factor 4 (measured)."""
+    import scipy.linalg as la
+
+    import rpvuq.spectral.response as response_module
+
+    _, _, b = chain([4.0, 3.0, 2.0, 1.5, 1.0], [4e4, 3e4, 2.5e4, 2e4, 1e4])
+    zeta, duration = 0.03, 0.4
+    f = modal_frequency_grid(b.frequency_hz, zeta, 500.0, background_step_hz=0.01)
+    outputs = [0, 1, 2, 3, 4]
+    if pair_elements is not None:
+        seen_one, _ = _from_rest_moments(monkeypatch, b, f, outputs, "receptance", duration, zeta)
+        seen_one = dict(seen_one)  # the next call's spy wraps this one's and would refill it
+        monkeypatch.setattr(response_module, "_PAIR_ELEMENTS", pair_elements)
+    seen, r = _from_rest_moments(monkeypatch, b, f, outputs, "receptance", duration, zeta)
+    t, w, phi = seen["t"], b.omega, b.shapes
+    n = w.size
+    am = np.block([[np.zeros((n, n)), np.eye(n)], [-np.diag(w**2), -np.diag(2 * zeta * w)]])
+    bm = np.concatenate([np.zeros(n), phi[0]])[:, None]
+    q = 0.5 * bm @ bm.T
+    p_inf = la.solve_continuous_lyapunov(am, -q)
+    e = np.stack([la.expm(am * tk) for tk in t])
+    deficit = np.einsum("tij,jk,tlk->til", e, p_inf, e)
+    p_dot = np.einsum("ij,tjk->tik", am, p_inf - deficit)
+    p_dot = p_dot + np.swapaxes(p_dot, 1, 2) + q
+    cy = np.hstack([phi, np.zeros((n, n))])
+    lam0 = np.asarray(r.moments.lambda0)[:, None]
+    want_v0 = np.clip(lam0 - np.einsum("oi,tij,oj->ot", cy, deficit, cy), 0, None)
+    want_cov = 0.5 * np.einsum("oi,tij,oj->ot", cy, p_dot, cy)
+    for o in outputs:
+        np.testing.assert_allclose(seen["v0"][o], want_v0[o], rtol=1e-6, atol=1e-9 * lam0[o, 0])
+        big = np.abs(want_cov[o]).max()
+        np.testing.assert_allclose(seen["cov"][o], want_cov[o], rtol=1e-6, atol=1e-9 * big)
+        if pair_elements is not None:
+            for name in ("v0", "v2", "cov"):
+                ref = seen_one[name][o]
+                np.testing.assert_allclose(
+                    seen[name][o], ref, rtol=0, atol=1e-12 * np.abs(ref).max(), err_msg=name
+                )
