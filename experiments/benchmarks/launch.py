@@ -51,6 +51,53 @@ load (``psd_factor``'s ``eigh`` of the 6 x 6 cross-PSDs per frequency 18 ms and
 ``check_cross_psd`` 13 ms: seed-independent work, redone every run), then the Dataset (xarray)
 15 ms.
 
+What cProfile showed of the six-source set-up (``prepare_launch`` on the source study's case,
+one core, one BLAS thread, 20 Dec 00:08–00:27 UTC at load average 0.3–2.7): 1.78 s under the
+profiler for a second call in a process, 1.36–1.46 s unprofiled; the first call in a process
+(what the row times) 2.0–2.6 s, the difference being once-per-process loads: the numba SRS
+kernel's cache (0.3 s, in the initial-transient stage, whose history itself takes 0.06 s), the
+from-rest oscillator table ``rpvuq.spectral.peaks._oscillator_table`` (0.3 s, lru-cached, in the
+rocket-exhaust stage) and 0.1 s in the VSI problem. By stage (second call, median of 4 at load
+0.3–0.6) [s]: bodies 0.005, vsi_problem 0.22, thrust_profile 0.22, transient_modes 0.33,
+initial_transient 0.04, release 0.21, engine 0.03, rocket_exhaust 0.38.
+
+- Eigen-solutions: five, none computed twice and none a truncation of another, so no one
+  solution can serve two stages: the vehicle on its 5e7 N/m contact springs (551 free dofs, 97
+  modes to 500 Hz, the VSI problem), the launcher (1,638 dofs, 47 modes to 200 Hz, sparse), the
+  RPV+shuttle with its wheels held rigidly (539 dofs, 154 modes to 1,100 Hz: the transient and
+  random sources), the same free along x (540 dofs, 155 modes: the thrust point's x restraint
+  removed) and the free RPV (306 dofs, 126 modes). The ~540-dof ones go to the dense solver,
+  which computes and Rayleigh–Ritz-refines all ``n_free`` pairs before dropping those above
+  the cut-off: 0.16 s each (``eigh`` 0.36 s over the nine calls, ``_refine`` 0.22 s). Asking
+  for the modes by count instead (a Sturm count, then ``n_modes``: LAPACK's subset driver) was
+  tried: 3× faster (transient_modes 0.31 → 0.11 s), but bisection and inverse iteration leave
+  backward errors up to 5e5 ε λ_scale on the high modes (the full solve: ≤ 62 ε) and moved the
+  set-up's results by 1e-9 (peaks) to 1.6e-7 (exhaust cross-PSD), so it is not taken; the
+  remedy belongs in ``rpvuq.fe.modal`` (e.g. one shift-invert step with its sparse LU, then
+  Rayleigh–Ritz, on the subset).
+- Rocket exhaust (0.38 s): the diffuse coherence sin(kd)/(kd) on 46 × 46 patches × 3,068
+  frequencies (``np.sinc`` 0.09–0.14 s), the from-rest peak 0.18–0.24 s (the closed-form pair
+  integrals over all (j, k) of the live modes, a complex ``expm1`` per pair and time, 0.09–0.15
+  s; ``nonstationary_peak_factor`` 0.04–0.07 s), then the products per frequency chunk
+  (``_sandwich`` 0.04 s, ``check_cross_psd`` 0.02–0.04 s): already batched over the
+  frequencies (nine chunks), no Python work per frequency. Engine: 0.03 s, likewise.
+- Release (0.21 s): the brake phase's ``solve_ivp`` with a Python right-hand side (9,100 calls,
+  0.18 s, ``rpvuq.excitation.release_brake``); the free RPV's modes 0.04 s; its modal sums are
+  vectorised. Thrust profile (0.2–0.37 s): ``brentq`` on the thrust scale, 13 integrations of
+  the motion with 739,000 Python calls of the acceleration (``thrust_motion._integrate``).
+
+Changed (the exhaust stage): the from-rest pair integrals over the pairs j ≤ k only (every term
+is symmetric; j < k counted twice), contracted as matrix products, built from each mode's
+e^{st} (a product per pair instead of a complex ``expm1`` per pair and time: the error is
+round-off of the t = ∞ value); the diffuse coherence once per distinct patch distance (453 of
+the 1,035 pairs), then spread. Exhaust stage (second call) 0.38 → 0.22 s, its from-rest peak
+0.20–0.24 → 0.10 s and coherence 0.10–0.11 → 0.03 s (CPU); cross-PSDs bit for bit, peaks within
+1.2e-14 relative of the former. The whole set-up, the former code (b07aa65) and this one in
+alternating fresh processes (4 rounds, load 0.3–0.6): first call 2.33 → 2.05 s CPU (median),
+second 1.45 → 1.32 s; through this benchmark, alternating (3 rounds, load 0.2–0.6): 1.57–1.80 →
+1.51–1.60 s (ratio 1.03–1.13). What remains is outside the exhaust: the two once-per-process
+loads (0.6 s), the dense eigen-solutions (0.55 s), the thrust profile and the brake ODE.
+
 Where the set-up goes (the stage timers, full run on the loaded 2-core machine, 0.76 s in all):
 the vehicle's modes and contact statics (``vehicle_modal``) 0.39 s, reading the measured rails
 0.18 s, the launcher's modes 0.14 s, the rest under 0.05 s. Numba kernels are cached
@@ -280,6 +327,9 @@ def _six_source_rows(quick):
     setup = prepare_launch(case)
     t_setup = time.perf_counter() - t0
     t0 = time.perf_counter()
+    prepare_launch(case)  # again: without the once-per-process loads (module docstring)
+    t_again = time.perf_counter() - t0
+    t0 = time.perf_counter()
     ds = setup.run()
     first = time.perf_counter() - t0
 
@@ -333,7 +383,10 @@ def _six_source_rows(quick):
             peer="—",
             target="<= 5 s, one core",
             met=t_setup <= 5.0,
-            note="by stage [s]: " + ", ".join(f"{k} {v:.2f}" for k, v in setup.timings.items()),
+            note="by stage [s]: "
+            + ", ".join(f"{k} {v:.2f}" for k, v in setup.timings.items())
+            + f"; first in the process (numba SRS kernel, from-rest oscillator table loaded); "
+            f"again in the same process {t_again:.2f} s",
         ),
     ]
     if not quick:
