@@ -107,7 +107,14 @@ from rpvuq.excitation.thrust import ThrustProfile
 from rpvuq.models.library import load_model
 from rpvuq.study.keys import case_keys
 from rpvuq.study.launch_clock import launch_clock
-from rpvuq.study.launch_setup import VSI_SOURCES, LaunchSetup, prepare_sources
+from rpvuq.study.launch_setup import (
+    FREE_BODY_KEYS,
+    VEHICLE_BODY_KEYS,
+    VSI_SOURCES,
+    LaunchSetup,
+    StageMemo,
+    prepare_sources,
+)
 from rpvuq.study.launch_srs import check_psd_window
 from rpvuq.study.registry import register_study
 from rpvuq.vsi import launch_coupling as lc
@@ -144,15 +151,31 @@ def check_case(case):
 _check_case = check_case
 
 
-def launch_bodies(case):
-    """The vehicle and launcher :class:`~rpvuq.models.body.BodyModel` (launcher None if rigid)."""
+#: The case keys of the launcher body (None when rigid or without feedback).
+_LAUNCHER_BODY_KEYS = (
+    "models.launcher",
+    "models.launcher_damping_ratio",
+    "sources.launcher_feedback.enabled",
+)
+
+
+def launch_bodies(case, *, memo=None):
+    """The vehicle and launcher :class:`~rpvuq.models.body.BodyModel` (launcher None if rigid;
+    ``memo``: a :class:`~rpvuq.study.launch_setup.StageMemo` to take them from)."""
     _check_case(case)
-    vehicle = _damped(load_model(case.models.vehicle), case.models.vehicle_damping_ratio)
-    rigid = case.models.launcher == "rigid" or not case.sources.launcher_feedback.enabled
-    launcher = None
-    if not rigid:
-        launcher = _damped(load_model(case.models.launcher), case.models.launcher_damping_ratio)
-    return vehicle, launcher
+    memo = memo or StageMemo(case)
+    vehicle = memo(
+        "vehicle_body",
+        VEHICLE_BODY_KEYS,
+        lambda: _damped(load_model(case.models.vehicle), case.models.vehicle_damping_ratio),
+    )
+    return vehicle, memo("launcher_body", _LAUNCHER_BODY_KEYS, lambda: _launcher_body(case))
+
+
+def _launcher_body(case):
+    if case.models.launcher == "rigid" or not case.sources.launcher_feedback.enabled:
+        return None
+    return _damped(load_model(case.models.launcher), case.models.launcher_damping_ratio)
 
 
 def _damped(body, damping_ratio):
@@ -375,35 +398,46 @@ _SOLVER_KEYS = {
 }
 
 
-def launch_problem_of_case(case, scenario=None, *, bodies=None):
+#: The case keys of the VSI modal models (besides their bodies' and the scenario override).
+_VEHICLE_MODAL_KEYS = (
+    *VEHICLE_BODY_KEYS,
+    "contact",
+    "solver.vehicle_modes",
+    "solver.vehicle_max_frequency",
+)
+_LAUNCHER_MODAL_KEYS = (
+    *_LAUNCHER_BODY_KEYS,
+    "solver.launcher_modes",
+    "solver.launcher_max_frequency",
+)
+
+
+def launch_problem_of_case(case, scenario=None, *, bodies=None, memo=None):
     """The :class:`~rpvuq.vsi.launch_coupling.LaunchProblem` of a case (``scenario`` overrides
     ``contact.scenario``; ``bodies``: the (vehicle, launcher) of :func:`launch_bodies` if built
-    already), and its duration [s]."""
+    already; ``memo``: a :class:`~rpvuq.study.launch_setup.StageMemo` to take the modal models
+    from), and its duration [s]."""
     _check_case(case)
-    vehicle_body, launcher_body = launch_bodies(case) if bodies is None else bodies
+    memo = memo or StageMemo(case)
+    vehicle_body, launcher_body = launch_bodies(case, memo=memo) if bodies is None else bodies
     solver = case.solver
     motion, duration = launch_motion(case, vehicle_body)
     # the launch acceleration's d'Alembert load: in the static state for a constant
     # acceleration, quasi-static along a(t) for the thrust-driven run (launch_problem's inertia)
     load = case.motion.inertia_load
     inertia = float(motion.a) if load and case.motion.profile == "constant_acceleration" else 0.0
-    with case_keys(_VEHICLE_KEYS):
-        veh = lc.vehicle_modal(
-            vehicle_body,
-            case.contact.scenario if scenario is None else scenario,
-            n_modes=solver.vehicle_modes,
-            max_frequency_hz=solver.vehicle_max_frequency,
-            acceleration=inertia,
-            **_contact_arguments(case),
-        )
+    veh = memo(
+        "vehicle_modal",
+        _VEHICLE_MODAL_KEYS,
+        lambda: _vehicle_modal(case, vehicle_body, scenario, inertia),
+        _hashable(scenario),
+        inertia,
+    )
     lau = None
     if launcher_body is not None:
-        with case_keys(_LAUNCHER_KEYS):
-            lau = lc.launcher_modal(
-                launcher_body,
-                n_modes=solver.launcher_modes,
-                max_frequency_hz=solver.launcher_max_frequency,
-            )
+        lau = memo(
+            "launcher_modal", _LAUNCHER_MODAL_KEYS, lambda: _launcher_modal(case, launcher_body)
+        )
     # the last sample at or before the front wheels reach the launcher's end (none leaves it)
     n_steps = max(1, math.floor(duration / solver.time_step + 1e-9))
     with case_keys(_SOLVER_KEYS):
@@ -418,6 +452,33 @@ def launch_problem_of_case(case, scenario=None, *, bodies=None):
         )
     _check_accuracy(case, problem)
     return problem, duration
+
+
+def _hashable(scenario):
+    return scenario if scenario is None or isinstance(scenario, str) else tuple(scenario)
+
+
+def _vehicle_modal(case, vehicle_body, scenario, inertia):
+    """The vehicle's modal model on the contacts of the case (or ``scenario``)."""
+    solver = case.solver
+    with case_keys(_VEHICLE_KEYS):
+        return lc.vehicle_modal(
+            vehicle_body,
+            case.contact.scenario if scenario is None else scenario,
+            n_modes=solver.vehicle_modes,
+            max_frequency_hz=solver.vehicle_max_frequency,
+            acceleration=inertia,
+            **_contact_arguments(case),
+        )
+
+
+def _launcher_modal(case, launcher_body):
+    with case_keys(_LAUNCHER_KEYS):
+        return lc.launcher_modal(
+            launcher_body,
+            n_modes=case.solver.launcher_modes,
+            max_frequency_hz=case.solver.launcher_max_frequency,
+        )
 
 
 def rebuild_problem(setup, rails):
@@ -544,11 +605,21 @@ def _vsi_run(setup, rails, level):
     return problem, solve_launch_problem(case, problem)
 
 
-def prepare_launch(case, scenario=None) -> LaunchSetup:
+def prepare_launch(case, scenario=None, *, reuse=None) -> LaunchSetup:
     """Build a :class:`~rpvuq.study.launch_setup.LaunchSetup` for a launch case: bodies, the VSI
     problem, motion, thrust profile and clock, and the other sources
     (:func:`~rpvuq.study.launch_setup.prepare_sources`); ``scenario`` overrides the case's.
-    ``setup.run()`` then gives the Dataset; ``setup.timings`` the seconds per stage."""
+    ``setup.run()`` then gives the Dataset; ``setup.timings`` the seconds per stage.
+
+    ``reuse``: a set-up of another case (e.g. a variant of this one): each stage whose inputs
+    are equal in both is taken from it (:class:`~rpvuq.study.launch_setup.StageMemo`: the
+    bodies by ``models.*``; the vehicle's modal model by its body, ``contact.*``, the scenario,
+    ``solver.vehicle_*`` and the inertia load; the launcher's by its body and
+    ``solver.launcher_*``; the transient and free RPV mode sets by their bodies and the mode
+    cut-off), the rest built again: an exit velocity, pin strength, release or exhaust
+    parameter rebuilds the motion, thrust profile, clock, problem and source histories and
+    reuses every eigen-solution. The set-up equals ``prepare_launch(case, scenario)`` bit for
+    bit; ``setup.reused`` names the stages taken."""
     tick = time.perf_counter()
     timings = {}
 
@@ -560,13 +631,16 @@ def prepare_launch(case, scenario=None) -> LaunchSetup:
         _log.info("%s: set-up stage %s done (%.1f s)", case.name, name, timings[name])
 
     check_case(case)
+    memo = StageMemo(case, reuse)
     names = case.sources.names
-    vehicle_body, launcher_body = launch_bodies(case)
+    vehicle_body, launcher_body = launch_bodies(case, memo=memo)
     stage("bodies")
     motion, vsi_duration, run_length, start = launch_motion_and_run(case, vehicle_body)
     problem = None
     if any(s in names for s in VSI_SOURCES):
-        problem, _ = launch_problem_of_case(case, scenario, bodies=(vehicle_body, launcher_body))
+        problem, _ = launch_problem_of_case(
+            case, scenario, bodies=(vehicle_body, launcher_body), memo=memo
+        )
     stage("vsi_problem")
     profile = _thrust_profile(case, motion, vehicle_body, run_length, start)
     stage("thrust_profile")
@@ -603,8 +677,15 @@ def prepare_launch(case, scenario=None) -> LaunchSetup:
     setup.vsi = functools.partial(_vsi_run, setup)
     free_body = None
     if "release" in names:
-        free_body = _damped(load_model(case.models.free_rpv), case.models.vehicle_damping_ratio)
-    return prepare_sources(setup, free_body, stage)
+        free_body = memo(
+            "free_body",
+            FREE_BODY_KEYS,
+            lambda: _damped(load_model(case.models.free_rpv), case.models.vehicle_damping_ratio),
+        )
+    setup = prepare_sources(setup, free_body, stage, memo)
+    setup.stages = memo.stages
+    setup.reused = tuple(memo.reused)
+    return setup
 
 
 def _var(dims, values, units, long_name):

@@ -7,7 +7,9 @@ initial transient and release histories and the random sources' spectra.
 :meth:`LaunchSetup.run` then computes one launch from them: the VSI run (for the rails of the
 case, or another rail set), the seeded realisations of the random sources, each source times its
 level, and the Dataset (:mod:`rpvuq.study.launch_dataset`). A different exit velocity or source
-parameter is a different case: prepare it again.
+parameter is a different case: prepare it again, with ``prepare_launch(variant, reuse=setup)``
+to take from a set-up of a case that differs in a few keys every stage those keys do not
+change (:class:`StageMemo`).
 
 What a level does not change is computed once: the initial transient's and the release's
 histories are linear in their level, so their shock response spectra (SRS, × |level|) and
@@ -22,6 +24,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from rpvuq.config import case_to_dict
 from rpvuq.errors import ConfigError
 from rpvuq.excitation.transient import free_along_x, free_along_x_modes
 from rpvuq.fe.assembly import assemble
@@ -29,7 +32,7 @@ from rpvuq.study import launch_sources as src
 from rpvuq.study.keys import case_keys
 from rpvuq.study.launch_dataset import launch_dataset, source_spectra, vsi_histories
 
-__all__ = ["VSI_SOURCES", "LaunchSetup", "modes_reaching", "prepare_sources"]
+__all__ = ["VSI_SOURCES", "LaunchSetup", "StageMemo", "modes_reaching", "prepare_sources"]
 
 #: The sources the VSI run gives.
 VSI_SOURCES = ("track_unevenness", "launcher_feedback")
@@ -77,6 +80,11 @@ class LaunchSetup:
         (filled at the first run on the case's rails).
     timings : dict
         Seconds per stage of the preparation.
+    stages : dict
+        ``name -> (key, value)`` of the stages another preparation may reuse
+        (:class:`StageMemo`): the bodies, the VSI modal models and the sources' mode sets.
+    reused : tuple of str
+        The stages taken from another set-up (``prepare_launch(..., reuse=...)``).
     vsi : callable
         ``vsi(rails, level) -> (problem, response)``: the VSI run for other rails (None: the
         case's) times ``level`` (set by :func:`rpvuq.study.launch.prepare_launch`; the case's
@@ -105,6 +113,8 @@ class LaunchSetup:
     kernel_results: dict = field(default_factory=dict)
     spectra: dict = field(default_factory=dict)
     timings: dict = field(default_factory=dict)
+    stages: dict = field(default_factory=dict)
+    reused: tuple = ()
 
     @property
     def sources(self) -> tuple[str, ...]:
@@ -166,6 +176,68 @@ class LaunchSetup:
         return {name: self.spectra[name] for name in names}
 
 
+def _flat(mapping, prefix=""):
+    """The dotted keys of a nested mapping and their values."""
+    out = {}
+    for key, value in mapping.items():
+        if isinstance(value, dict):
+            out.update(_flat(value, f"{prefix}{key}."))
+        else:
+            out[prefix + key] = value
+    return out
+
+
+class StageMemo:
+    """The stages of one preparation, each keyed by the case values it depends on, taken from a
+    previous set-up where its key is equal (the same deterministic build of the same inputs:
+    the value is bit-identical to building it again).
+
+    ``memo(name, keys, build, *extra)``: the stage ``name`` whose inputs are the case's dotted
+    ``keys`` (a key also stands for every key below it, e.g. ``"contact"``) and the hashable
+    ``extra`` values (inputs that are not case keys: a scenario override, an acceleration);
+    ``build()`` makes it. Model names are keys: a model file changed between the two
+    preparations is not seen (reuse within one study, one process).
+
+    Attributes
+    ----------
+    stages : dict
+        ``name -> (key, value)`` of this preparation (:attr:`LaunchSetup.stages`).
+    reused : list of str
+        The stages taken from the previous set-up.
+    """
+
+    def __init__(self, case, previous=None):
+        self.flat = _flat(case_to_dict(case))
+        self.previous = {} if previous is None else previous.stages
+        self.stages: dict = {}
+        self.reused: list[str] = []
+
+    def key(self, keys, *extra):
+        """The values of the case's ``keys`` (and those below them) and ``extra``."""
+        found = tuple(
+            (k, v)
+            for k, v in sorted(self.flat.items())
+            if any(k == p or k.startswith(p + ".") for p in keys)
+        )
+        return (tuple(keys), found, extra)
+
+    def __call__(self, name, keys, build, *extra):
+        key = self.key(keys, *extra)
+        old = self.previous.get(name)
+        if old is not None and old[0] == key:
+            value = old[1]
+            self.reused.append(name)
+        else:
+            value = build()
+        self.stages[name] = (key, value)
+        return value
+
+
+#: The case keys of the bodies (the vehicle's damping ratio is the free RPV's too).
+VEHICLE_BODY_KEYS = ("models.vehicle", "models.vehicle_damping_ratio")
+FREE_BODY_KEYS = ("models.free_rpv", "models.vehicle_damping_ratio")
+
+
 def modes_reaching(modes, cutoff_hz, n_free):
     """The smallest mode set whose highest mode is at or above ``cutoff_hz`` (or all
     ``n_free``): ``modes(max_frequency_hz=cutoff_hz)``, then one mode more until it reaches.
@@ -207,6 +279,19 @@ def _held_and_free_x(body, cutoff, transients):
     return held, free_x
 
 
+def _free_modes(free_body, transient_basis, cutoff):
+    """The free RPV's modes to the RPV+shuttle's top (the projected state holds nothing above
+    it), reaching the cut-off."""
+    n_free = assemble(free_body.structure).n_free
+    top = float(transient_basis.frequency_hz.max()) * (1.0 + 1e-9)
+    first = free_body.modes(max_frequency_hz=top)
+    return modes_reaching(
+        lambda **kw: first if "max_frequency_hz" in kw else free_body.modes(**kw),
+        cutoff,
+        n_free,
+    )
+
+
 def _check_nyquist(basis, dt, what):
     """The highest kept mode must lie below the clock's Nyquist frequency (else it aliases into
     the band before the band limit can remove it)."""
@@ -233,7 +318,7 @@ def _check_levels(sources, levels):
     return out
 
 
-def prepare_sources(setup, free_body=None, stage=None):
+def prepare_sources(setup, free_body=None, stage=None, memo=None):
     """Fill a :class:`LaunchSetup` with the sources beside the VSI run: their mode sets,
     the initial transient and release histories and the random sources' spectra.
 
@@ -245,8 +330,13 @@ def prepare_sources(setup, free_body=None, stage=None):
         The free RPV (needed when the release is on).
     stage : callable, optional
         ``stage(name)`` called after each stage (timings).
+    memo : StageMemo, optional
+        Where the mode sets come from when a previous set-up has them for the same inputs
+        (default: built here).
     """
     stage = stage or (lambda name: None)
+    memo = memo or StageMemo(setup.case)
+    setup.stages = memo.stages
     case, clock = setup.case, setup.clock
     analysis = case.analysis
     others = [s for s in case.sources.names if s not in VSI_SOURCES]
@@ -259,8 +349,12 @@ def prepare_sources(setup, free_body=None, stage=None):
         )
     cutoff = analysis.mode_cutoff_hz
     transients = bool({"initial_transient", "release"} & set(others))
-    setup.transient_basis, setup.free_x_basis = _held_and_free_x(
-        setup.vehicle_body, cutoff, transients
+    setup.transient_basis, setup.free_x_basis = memo(
+        "transient_modes",
+        VEHICLE_BODY_KEYS,
+        lambda: _held_and_free_x(setup.vehicle_body, cutoff, transients),
+        cutoff,
+        transients,
     )
     _check_nyquist(setup.transient_basis, clock.dt, "the RPV+shuttle")
     stage("transient_modes")
@@ -274,15 +368,12 @@ def prepare_sources(setup, free_body=None, stage=None):
             stage("initial_transient")
         if "release" in others:
             setup.free_body = free_body
-            n_free = assemble(free_body.structure).n_free
-            # to the RPV+shuttle's top (the projected state holds nothing above it), reaching
-            # the cut-off
-            top = float(setup.transient_basis.frequency_hz.max()) * (1.0 + 1e-9)
-            first = free_body.modes(max_frequency_hz=top)
-            setup.free_basis = modes_reaching(
-                lambda **kw: first if "max_frequency_hz" in kw else free_body.modes(**kw),
+            setup.free_basis = memo(
+                "free_modes",
+                VEHICLE_BODY_KEYS + FREE_BODY_KEYS,
+                lambda: _free_modes(free_body, setup.transient_basis, cutoff),
                 cutoff,
-                n_free,
+                transients,
             )
             _check_nyquist(setup.free_basis, clock.dt, "the free RPV")
             history, result = src.release_history(setup, specs.release)

@@ -20,6 +20,15 @@ kinds, by what it changes:
   or a transient's history, so the launch is prepared again,
   :func:`rpvuq.study.launch.prepare_launch` of ``base.with_values(structural values)``.
 
+A new set-up takes from the most recent one of the same study every stage its structural values
+do not change (``prepare_launch(variant, reuse=previous)``,
+:class:`~rpvuq.study.launch_setup.StageMemo`): an exit-velocity, pin-strength, release or
+exhaust sample rebuilds the motion, clock, problem and source histories and reuses every
+eigen-solution; a contact-stiffness sample rebuilds the vehicle's modal model on its contacts
+and reuses the launcher's and the transient sources' mode sets; a damping ratio rebuilds the
+modes of its bodies. The set-up is bit for bit a fresh preparation's
+(:attr:`LaunchSampler.reused` counts the stages taken).
+
 Set-ups are cached per process (so a dask worker keeps them between tasks: the sampler sent
 to it carries no set-up) by the base case and the structural values, the
 :data:`CACHE_SIZE` most recent ones; :meth:`LaunchSampler.order` sorts a design so that rows with
@@ -141,6 +150,8 @@ class LaunchSampler:
         Each input's kind (:func:`input_kind`).
     builds : int
         Set-ups prepared by this object in this process.
+    reused : int
+        Stages those preparations took from the previous set-up (module docstring).
     x, peaks : list of ndarray
         What this object evaluated in this process (per call).
     errors : list of str
@@ -163,6 +174,7 @@ class LaunchSampler:
             ).encode()
         ).hexdigest()[:16]
         self.builds = 0
+        self.reused = 0
         self.x: list[np.ndarray] = []
         self.peaks: list[np.ndarray] = []
         self.errors: list[str] = []
@@ -178,7 +190,7 @@ class LaunchSampler:
 
     def __getstate__(self):  # what a dask worker receives: no set-ups, no records
         state = dict(self.__dict__)
-        state.update(x=[], peaks=[], errors=[], builds=0)
+        state.update(x=[], peaks=[], errors=[], builds=0, reused=0)
         return state
 
     def values(self, row) -> dict:
@@ -215,9 +227,11 @@ class LaunchSampler:
             _SETUPS.move_to_end(key)
             return _SETUPS[key]
         variant = self.base.with_values(self.structure(row))
+        previous = next((_SETUPS[k] for k in reversed(_SETUPS) if k[0] == self.token), None)
         with numerical_faults(f"{variant.name}: the launch set-up"):
-            setup = prepare_launch(variant)
+            setup = prepare_launch(variant, reuse=previous)
         self.builds += 1
+        self.reused += len(setup.reused)
         _SETUPS[key] = setup
         while len(_SETUPS) > CACHE_SIZE:
             _SETUPS.popitem(last=False)

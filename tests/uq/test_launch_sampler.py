@@ -158,3 +158,18 @@ def test_inputs_are_checked_against_the_base_case(tmp_path):
     wide = STIFFNESS.replace("4e7", "1e11")  # beyond contact.stiffness's [1e4, 1e10]
     with pytest.raises(ConfigError, match=r"contact\.stiffness = 100000000000\.0 is out of range"):
         _case(tmp_path, [wide])
+
+
+def test_an_exit_velocity_sample_reuses_the_modal_models_and_is_its_variants_run(tmp_path):
+    """Two exit velocities: the second set-up takes the bodies and the vehicle's modal model
+    from the first (3 stages: vehicle, rigid launcher, modal model on the contacts); each
+    sample is bit for bit its variant's run."""
+    speed = 'key = "motion.exit_velocity"\ngroup = "global"\ndist = "unif"\nbounds = [36, 40]'
+    sampler = LaunchSampler(_case(tmp_path, [speed]))
+    x = np.array([[36.5], [39.0]])
+    peaks = sampler(x).values
+    assert sampler.builds == 2 and sampler.reused == 3
+    for row, got in zip(x, peaks, strict=True):
+        variant = sampler.base.with_values({"motion.exit_velocity": float(row[0])})
+        np.testing.assert_array_equal(got, _peak(run_case(variant)))
+    assert peaks[0, 0] != peaks[1, 0]
