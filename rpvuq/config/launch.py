@@ -113,6 +113,12 @@ class LaunchModelsSpec:
         free RPV after release. None (default): the model's own (0.04 in every bundled model).
     launcher_damping_ratio : float or None
         The same for the launcher's modes (None: the model's own, 0.04 bundled).
+    vehicle_parameters, launcher_parameters, free_rpv_parameters : tuple or None
+        ``((name, value), ...)`` sorted by name: values [-] (> 0, at most 1e3) of the model's
+        declared ``[parameters]`` (factors on its nominal stiffnesses and masses) instead of
+        the file's, passed to :func:`rpvuq.models.load_model` (which checks the names); in a
+        case file the table ``[models.vehicle_parameters]`` (``arm_vertical = 1.1``), in a
+        sensitivity input the key ``models.vehicle_parameters.arm_vertical``. None: the file's.
     """
 
     vehicle: str
@@ -120,6 +126,15 @@ class LaunchModelsSpec:
     free_rpv: str = "free_rpv"
     vehicle_damping_ratio: float | None = None
     launcher_damping_ratio: float | None = None
+    vehicle_parameters: tuple | None = None
+    launcher_parameters: tuple | None = None
+    free_rpv_parameters: tuple | None = None
+
+    def parameters(self, model: str) -> dict[str, float] | None:
+        """The parameter overrides of ``model`` (``"vehicle"``, ``"launcher"`` or
+        ``"free_rpv"``) as a mapping, None without any."""
+        values = getattr(self, f"{model}_parameters")
+        return None if values is None else dict(values)
 
 
 @dataclass(frozen=True)
@@ -336,6 +351,10 @@ _BUNDLED_BODIES = BUNDLED_MODELS
 #: Modal damping ratios a case accepts (physical structures: a few per cent; 0.5 is far past
 #: any of them and well inside the modal models' [0, 1)).
 _DAMPING_RATIO = Real(0.0, 0.5)
+#: A model parameter's value (a factor on a nominal value; load_model accepts any > 0, a case
+#: at most 1e3: the bundled calibrations' bounds reach 100).
+_MODEL_PARAMETER = Real(0.0, 1e3, lo_open=True)
+_PARAMETER_NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_]{0,63}")
 
 
 def _read_launch_models(data: Any, base_dir: Path, info: CaseInfo) -> LaunchModelsSpec:
@@ -345,8 +364,12 @@ def _read_launch_models(data: Any, base_dir: Path, info: CaseInfo) -> LaunchMode
         "free_rpv": (_LAUNCH_MODEL_NAME, "free_rpv"),
         "vehicle_damping_ratio": (_DAMPING_RATIO, None),
         "launcher_damping_ratio": (_DAMPING_RATIO, None),
+        **{f"{key}_parameters": (Deferred(), None) for key in ("vehicle", "launcher", "free_rpv")},
     }
     values = read_table({} if data is None else data, "models", rules)
+    for key in ("vehicle", "launcher", "free_rpv"):
+        name = f"{key}_parameters"
+        values[name] = _read_model_parameters(values[name], f"models.{name}")
     for key in ("vehicle", "launcher", "free_rpv"):
         value = values[key]
         if value in _BUNDLED_BODIES or (key == "launcher" and value == "rigid"):
@@ -356,6 +379,24 @@ def _read_launch_models(data: Any, base_dir: Path, info: CaseInfo) -> LaunchMode
         path = case_file(value, base_dir, f"models.{key}", info, hint=hint)
         values[key] = str(path)
     return LaunchModelsSpec(**values)
+
+
+def _read_model_parameters(data: Any, path: str) -> tuple | None:
+    """``((name, value), ...)`` sorted by name of a ``[models.*_parameters]`` table (None: no
+    table)."""
+    if data is None:
+        return None
+    if not isinstance(data, Mapping):
+        raise bad_type(path, data, f"a table [{path}] of parameter names and values")
+    out = []
+    for name, value in data.items():
+        if not isinstance(name, str) or not _PARAMETER_NAME.fullmatch(name):
+            raise ConfigError(
+                f"{path}: {name!r} is not a parameter name (letters, digits, _; as declared in "
+                "the model file's [parameters])"
+            )
+        out.append((name, _MODEL_PARAMETER.check(value, f"{path}.{name}")))
+    return tuple(sorted(out))
 
 
 def _read_launch_contact(data: Any) -> LaunchContactSpec:
@@ -496,7 +537,8 @@ class LaunchCase(Case):
         [case]     kind = "launch", name (letters, digits, _ - .)
         [models]   vehicle = "rpv_shuttle" | model file; launcher = "launcher" | model file |
                    "rigid"; vehicle_damping_ratio, launcher_damping_ratio in [0, 0.5] = the
-                   model's own (0.04 bundled)
+                   model's own (0.04 bundled); [models.vehicle_parameters] (and
+                   launcher_, free_rpv_): model parameters in (0, 1e3] = the file's
         [motion]   profile = "constant_acceleration" | "thrust"; exit_velocity in [1, 200] [m/s]
                    = 40; run_length in (0, 16 - wheel span] [m] = 16 - wheel span;
                    inertia_load = false
@@ -652,7 +694,11 @@ class LaunchCase(Case):
         scenario = self.contact.scenario
         return {
             "case": self.case.to_dict(),
-            "models": {key: value for key, value in vars(self.models).items() if value is not None},
+            "models": {
+                key: dict(value) if key.endswith("_parameters") else value
+                for key, value in vars(self.models).items()
+                if value is not None
+            },
             "motion": motion,
             "contact": {
                 "scenario": scenario if isinstance(scenario, str) else list(scenario),

@@ -4,7 +4,9 @@
 it with :mod:`rpvuq.vsi.launch_coupling`:
 
 - bodies: :func:`rpvuq.models.load_model` of ``models.vehicle`` / ``models.launcher`` (bundled names
-  or model files; ``launcher = "rigid"`` runs without launcher flexibility);
+  or model files, with the declared parameters of ``[models.vehicle_parameters]``,
+  ``launcher_parameters``, ``free_rpv_parameters`` if given; ``launcher = "rigid"`` runs without
+  launcher flexibility);
 - vehicle modes on the contacts of ``contact.scenario`` (the model's modal damping, 4 % in the
   bundled models, or ``models.vehicle_damping_ratio``; the free RPV's too): contact springs
   (``contact.method = "springs"``, the default) or rigid contacts by the large-mass method
@@ -154,6 +156,7 @@ _check_case = check_case
 #: The case keys of the launcher body (None when rigid or without feedback).
 _LAUNCHER_BODY_KEYS = (
     "models.launcher",
+    "models.launcher_parameters",
     "models.launcher_damping_ratio",
     "sources.launcher_feedback.enabled",
 )
@@ -167,7 +170,7 @@ def launch_bodies(case, *, memo=None):
     vehicle = memo(
         "vehicle_body",
         VEHICLE_BODY_KEYS,
-        lambda: _damped(load_model(case.models.vehicle), case.models.vehicle_damping_ratio),
+        lambda: _damped(_load(case, "vehicle"), case.models.vehicle_damping_ratio),
     )
     return vehicle, memo("launcher_body", _LAUNCHER_BODY_KEYS, lambda: _launcher_body(case))
 
@@ -175,7 +178,17 @@ def launch_bodies(case, *, memo=None):
 def _launcher_body(case):
     if case.models.launcher == "rigid" or not case.sources.launcher_feedback.enabled:
         return None
-    return _damped(load_model(case.models.launcher), case.models.launcher_damping_ratio)
+    return _damped(_load(case, "launcher"), case.models.launcher_damping_ratio)
+
+
+def _load(case, model):
+    """The case's ``model`` (``"vehicle"``, ``"launcher"``, ``"free_rpv"``) with its
+    ``models.<model>_parameters``."""
+    name, parameters = getattr(case.models, model), case.models.parameters(model)
+    if parameters is None:
+        return load_model(name)
+    with case_keys({"parameters": f"models.{model}_parameters"}):
+        return load_model(name, parameters=parameters)
 
 
 def _damped(body, damping_ratio):
@@ -349,14 +362,14 @@ def launch_rail_positions(case):
     """
     _check_case(case)
     if case.models.launcher != "rigid":
-        body = load_model(case.models.launcher)
+        body = _load(case, "launcher")
         nodes = body.structure.nodes
         positions = {
             r.name: (float(nodes[r.nodes[0], 1]), float(nodes[r.nodes[0], 2])) for r in body.rails
         }
         source = f"models.launcher ({body.name})"
     else:
-        body = load_model(case.models.vehicle)
+        body = _load(case, "vehicle")
         nodes = body.structure.nodes
         points = {}
         for w in body.wheels:
@@ -680,7 +693,7 @@ def prepare_launch(case, scenario=None, *, reuse=None) -> LaunchSetup:
         free_body = memo(
             "free_body",
             FREE_BODY_KEYS,
-            lambda: _damped(load_model(case.models.free_rpv), case.models.vehicle_damping_ratio),
+            lambda: _damped(_load(case, "free_rpv"), case.models.vehicle_damping_ratio),
         )
     setup = prepare_sources(setup, free_body, stage, memo)
     setup.stages = memo.stages
@@ -792,7 +805,7 @@ def launch_modes(case, n_modes: int | None = None) -> xr.Dataset:
     n = 10 if n_modes is None else n_modes
     if isinstance(n, bool) or not isinstance(n, int) or not 1 <= n <= _MAX_MODES:
         raise ConfigError(f"n_modes = {n_modes!r}: expected an integer in [1, {_MAX_MODES}]")
-    vehicle = load_model(case.models.vehicle)
+    vehicle = _load(case, "vehicle")
     with case_keys(_VEHICLE_KEYS):
         veh = lc.vehicle_modal(
             vehicle, case.contact.scenario, n_modes=n, **_contact_arguments(case)
@@ -806,7 +819,7 @@ def launch_modes(case, n_modes: int | None = None) -> xr.Dataset:
         ),
     }
     if case.models.launcher != "rigid":
-        launcher = load_model(case.models.launcher)
+        launcher = _load(case, "launcher")
         rows["launcher"] = (launcher.modes(n_modes=n).frequency_hz, launcher.target_frequency_hz)
     freq = np.full((len(rows), n), np.nan)
     target = np.full((len(rows), n), np.nan)

@@ -234,8 +234,8 @@ class StageMemo:
 
 
 #: The case keys of the bodies (the vehicle's damping ratio is the free RPV's too).
-VEHICLE_BODY_KEYS = ("models.vehicle", "models.vehicle_damping_ratio")
-FREE_BODY_KEYS = ("models.free_rpv", "models.vehicle_damping_ratio")
+VEHICLE_BODY_KEYS = ("models.vehicle", "models.vehicle_parameters", "models.vehicle_damping_ratio")
+FREE_BODY_KEYS = ("models.free_rpv", "models.free_rpv_parameters", "models.vehicle_damping_ratio")
 
 
 def modes_reaching(modes, cutoff_hz, n_free):

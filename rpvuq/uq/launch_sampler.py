@@ -15,7 +15,10 @@ kinds, by what it changes:
   and between-rail coherence, times ``sources.track_unevenness.scale``), run as
   ``LaunchSetup.run(rails=...)`` on a prepared set-up;
 - **structure**: every other key (exit velocity, contact scenario, stiffness and damping, the
-  modal damping ratios ``models.vehicle_damping_ratio`` / ``launcher_damping_ratio``, pin
+  modal damping ratios ``models.vehicle_damping_ratio`` / ``launcher_damping_ratio``, the
+  models' declared parameters ``models.vehicle_parameters.<name>`` (and ``launcher_``,
+  ``free_rpv_``: e.g. ``models.vehicle_parameters.arm_vertical``, a factor on the arms'
+  vertical stiffness), pin
   strength, the release's lift and timing, solver settings): it changes the models, the motion
   or a transient's history, so the launch is prepared again,
   :func:`rpvuq.study.launch.prepare_launch` of ``base.with_values(structural values)``.
@@ -25,8 +28,8 @@ do not change (``prepare_launch(variant, reuse=previous)``,
 :class:`~rpvuq.study.launch_setup.StageMemo`): an exit-velocity, pin-strength, release or
 exhaust sample rebuilds the motion, clock, problem and source histories and reuses every
 eigen-solution; a contact-stiffness sample rebuilds the vehicle's modal model on its contacts
-and reuses the launcher's and the transient sources' mode sets; a damping ratio rebuilds the
-modes of its bodies. The set-up is bit for bit a fresh preparation's
+and reuses the launcher's and the transient sources' mode sets; a damping ratio or a model
+parameter rebuilds the modes of its body. The set-up is bit for bit a fresh preparation's
 (:attr:`LaunchSampler.reused` counts the stages taken).
 
 Set-ups are cached per process (so a dask worker keeps them between tasks: the sampler sent

@@ -1,12 +1,16 @@
 """``prepare_launch(variant, reuse=setup)``: the stages a variant does not change are taken from
 another set-up, and the launch is bit for bit that of a fresh preparation of the variant."""
 
+import dataclasses
+
 import numpy as np
 import pytest
 import xarray as xr
 
 from rpvuq.config import parse_case
 from rpvuq.constants import SOURCES
+from rpvuq.errors import ConfigError
+from rpvuq.models import load_model
 from rpvuq.study import launch
 from rpvuq.study.launch import prepare_launch
 
@@ -94,3 +98,42 @@ def test_damping_ratio_and_inertia_load_rebuild_what_depends_on_them(base, setup
     reused = prepare_launch(variant, reuse=first)
     assert set(reused.reused) == ALL_STAGES - {"vehicle_modal"}
     _same_launch(reused, prepare_launch(variant))
+
+
+def test_model_parameters_of_the_case_reach_the_model(monkeypatch, base):
+    """``[models.vehicle_parameters]`` is ``load_model(name, parameters=...)`` of the bundled
+    RPV+shuttle (its mass, against the model loaded directly); bad names and values are refused
+    naming the case key."""
+    monkeypatch.setattr(launch, "load_model", load_model)
+    case = base.with_values({"models.vehicle_parameters.rocket_mass": 2.0})
+    assert case.to_dict()["models"]["vehicle_parameters"] == {"rocket_mass": 2.0}
+    vehicle, _ = launch.launch_bodies(case)
+    direct = load_model("rpv_shuttle", parameters={"rocket_mass": 2.0})
+    assert vehicle.total_mass() == direct.total_mass()
+    assert vehicle.total_mass() > load_model("rpv_shuttle").total_mass() + 1.0
+    unknown = base.with_values({"models.vehicle_parameters.no_such_part": 2.0})
+    with pytest.raises(ConfigError, match=r"models\.vehicle_parameters\['no_such_part'\]"):
+        launch.launch_bodies(unknown)
+    with pytest.raises(ConfigError, match=r"models\.launcher_parameters\.torsion = 0"):
+        base.with_values({"models.launcher_parameters.torsion": 0.0})
+
+
+def test_a_model_parameter_variant_rebuilds_its_bodys_stages(monkeypatch, base, setup):
+    """A vehicle parameter (on the toy: a stand-in parameter ``damping`` that scales the modal
+    damping ratio) rebuilds the vehicle's stages and reuses the launcher's and the free RPV's
+    body; the launch is a fresh preparation's, and differs from the base's."""
+
+    def toy_with_parameters(name, *, parameters=None):
+        body = toy_model(name)
+        if parameters is None:
+            return body
+        return dataclasses.replace(body, damping_ratio=body.damping_ratio * parameters["damping"])
+
+    monkeypatch.setattr(launch, "load_model", toy_with_parameters)
+    variant = base.with_values({"models.vehicle_parameters.damping": 1.5})
+    reused = prepare_launch(variant, reuse=setup)
+    assert set(reused.reused) == {"launcher_body", "launcher_modal", "free_body"}
+    ds = reused.run()
+    xr.testing.assert_identical(ds, prepare_launch(variant).run())
+    base_peak = setup.run()["combined_peak_acceleration"].values
+    assert np.all(ds["combined_peak_acceleration"].values != base_peak)

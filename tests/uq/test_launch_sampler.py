@@ -173,3 +173,21 @@ def test_an_exit_velocity_sample_reuses_the_modal_models_and_is_its_variants_run
         variant = sampler.base.with_values({"motion.exit_velocity": float(row[0])})
         np.testing.assert_array_equal(got, _peak(run_case(variant)))
     assert peaks[0, 0] != peaks[1, 0]
+
+
+def test_a_model_parameter_is_a_structural_input(tmp_path):
+    """``models.vehicle_parameters.<name>``: read as an input (each end of its range a valid
+    variant of the base case), of kind structure, its values reaching the variant's models."""
+    arm = (
+        'key = "models.vehicle_parameters.arm_vertical"\ngroup = "global"\ndist = "unif"\n'
+        "bounds = [0.5, 2.0]"
+    )
+    case = _case(tmp_path, [arm])
+    sampler = LaunchSampler(case)
+    assert sampler.kinds == ("structure",)
+    value = sampler.values([0.5])["models.vehicle_parameters.arm_vertical"]
+    variant = case.base.with_values(sampler.structure([0.5]))
+    assert variant.models.parameters("vehicle") == {"arm_vertical": value}
+    assert 0.5 <= value <= 2.0
+    with pytest.raises(ConfigError, match=r"models\.vehicle_parameters\.arm_vertical = 0"):
+        _case(tmp_path, [arm.replace("[0.5, 2.0]", "[0.0, 2.0]")])
