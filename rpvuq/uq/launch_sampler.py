@@ -15,10 +15,22 @@ kinds, by what it changes:
   and between-rail coherence, times ``sources.track_unevenness.scale``), run as
   ``LaunchSetup.run(rails=...)`` on a prepared set-up;
 - **structure**: every other key (exit velocity, contact scenario, stiffness and damping, the
-  modal damping ratios ``models.vehicle_damping_ratio`` / ``launcher_damping_ratio``, pin
+  modal damping ratios ``models.vehicle_damping_ratio`` / ``launcher_damping_ratio``, the
+  models' declared parameters ``models.vehicle_parameters.<name>`` (and ``launcher_``,
+  ``free_rpv_``: e.g. ``models.vehicle_parameters.arm_vertical``, a factor on the arms'
+  vertical stiffness), pin
   strength, the release's lift and timing, solver settings): it changes the models, the motion
   or a transient's history, so the launch is prepared again,
   :func:`rpvuq.study.launch.prepare_launch` of ``base.with_values(structural values)``.
+
+A new set-up takes from the most recent one of the same study every stage its structural values
+do not change (``prepare_launch(variant, reuse=previous)``,
+:class:`~rpvuq.study.launch_setup.StageMemo`): an exit-velocity, pin-strength, release or
+exhaust sample rebuilds the motion, clock, problem and source histories and reuses every
+eigen-solution; a contact-stiffness sample rebuilds the vehicle's modal model on its contacts
+and reuses the launcher's and the transient sources' mode sets; a damping ratio or a model
+parameter rebuilds the modes of its body. The set-up is bit for bit a fresh preparation's
+(:attr:`LaunchSampler.reused` counts the stages taken).
 
 Set-ups are cached per process (so a dask worker keeps them between tasks: the sampler sent
 to it carries no set-up) by the base case and the structural values, the
@@ -141,6 +153,8 @@ class LaunchSampler:
         Each input's kind (:func:`input_kind`).
     builds : int
         Set-ups prepared by this object in this process.
+    reused : int
+        Stages those preparations took from the previous set-up (module docstring).
     x, peaks : list of ndarray
         What this object evaluated in this process (per call).
     errors : list of str
@@ -163,6 +177,7 @@ class LaunchSampler:
             ).encode()
         ).hexdigest()[:16]
         self.builds = 0
+        self.reused = 0
         self.x: list[np.ndarray] = []
         self.peaks: list[np.ndarray] = []
         self.errors: list[str] = []
@@ -178,7 +193,7 @@ class LaunchSampler:
 
     def __getstate__(self):  # what a dask worker receives: no set-ups, no records
         state = dict(self.__dict__)
-        state.update(x=[], peaks=[], errors=[], builds=0)
+        state.update(x=[], peaks=[], errors=[], builds=0, reused=0)
         return state
 
     def values(self, row) -> dict:
@@ -215,9 +230,11 @@ class LaunchSampler:
             _SETUPS.move_to_end(key)
             return _SETUPS[key]
         variant = self.base.with_values(self.structure(row))
+        previous = next((_SETUPS[k] for k in reversed(_SETUPS) if k[0] == self.token), None)
         with numerical_faults(f"{variant.name}: the launch set-up"):
-            setup = prepare_launch(variant)
+            setup = prepare_launch(variant, reuse=previous)
         self.builds += 1
+        self.reused += len(setup.reused)
         _SETUPS[key] = setup
         while len(_SETUPS) > CACHE_SIZE:
             _SETUPS.popitem(last=False)

@@ -158,3 +158,36 @@ def test_inputs_are_checked_against_the_base_case(tmp_path):
     wide = STIFFNESS.replace("4e7", "1e11")  # beyond contact.stiffness's [1e4, 1e10]
     with pytest.raises(ConfigError, match=r"contact\.stiffness = 100000000000\.0 is out of range"):
         _case(tmp_path, [wide])
+
+
+def test_an_exit_velocity_sample_reuses_the_modal_models_and_is_its_variants_run(tmp_path):
+    """Two exit velocities: the second set-up takes the bodies and the vehicle's modal model
+    from the first (3 stages: vehicle, rigid launcher, modal model on the contacts); each
+    sample is bit for bit its variant's run."""
+    speed = 'key = "motion.exit_velocity"\ngroup = "global"\ndist = "unif"\nbounds = [36, 40]'
+    sampler = LaunchSampler(_case(tmp_path, [speed]))
+    x = np.array([[36.5], [39.0]])
+    peaks = sampler(x).values
+    assert sampler.builds == 2 and sampler.reused == 3
+    for row, got in zip(x, peaks, strict=True):
+        variant = sampler.base.with_values({"motion.exit_velocity": float(row[0])})
+        np.testing.assert_array_equal(got, _peak(run_case(variant)))
+    assert peaks[0, 0] != peaks[1, 0]
+
+
+def test_a_model_parameter_is_a_structural_input(tmp_path):
+    """``models.vehicle_parameters.<name>``: read as an input (each end of its range a valid
+    variant of the base case), of kind structure, its values reaching the variant's models."""
+    arm = (
+        'key = "models.vehicle_parameters.arm_vertical"\ngroup = "global"\ndist = "unif"\n'
+        "bounds = [0.5, 2.0]"
+    )
+    case = _case(tmp_path, [arm])
+    sampler = LaunchSampler(case)
+    assert sampler.kinds == ("structure",)
+    value = sampler.values([0.5])["models.vehicle_parameters.arm_vertical"]
+    variant = case.base.with_values(sampler.structure([0.5]))
+    assert variant.models.parameters("vehicle") == {"arm_vertical": value}
+    assert 0.5 <= value <= 2.0
+    with pytest.raises(ConfigError, match=r"models\.vehicle_parameters\.arm_vertical = 0"):
+        _case(tmp_path, [arm.replace("[0.5, 2.0]", "[0.0, 2.0]")])
