@@ -183,7 +183,9 @@ def _check_modes(omega, zeta) -> tuple[np.ndarray, np.ndarray]:
     omega = np.asarray(omega, dtype=float)
     if omega.ndim != 1:
         raise ConfigError(f"omega must be a 1-D array (m,) in rad/s, got shape {omega.shape}")
-    if not np.all(np.isfinite(omega)) or np.any(omega < 0.0):
+    # min/max: one pass each, NaN fails both comparisons (cheaper than isfinite + any on the
+    # few modes of a small problem, where the checks are most of the call)
+    if omega.size and not (omega.min() >= 0.0 and omega.max() < np.inf):
         bad = omega[~(np.isfinite(omega) & (omega >= 0.0))][0]
         raise ConfigError(f"omega must be finite and >= 0 rad/s, got {bad!r}")
     zeta_arr = np.asarray(zeta, dtype=float)
@@ -191,9 +193,11 @@ def _check_modes(omega, zeta) -> tuple[np.ndarray, np.ndarray]:
         raise ConfigError(
             f"zeta must be a scalar or shaped like omega {omega.shape}, got shape {zeta_arr.shape}"
         )
-    zeta_arr = np.broadcast_to(zeta_arr, omega.shape).astype(float)
-    ok = np.isfinite(zeta_arr) & (zeta_arr >= 0.0) & (zeta_arr < 1.0)
-    if not np.all(ok):
+    zeta_arr = (
+        np.full(omega.shape, float(zeta_arr)) if zeta_arr.ndim == 0 else zeta_arr.astype(float)
+    )
+    if zeta_arr.size and not (zeta_arr.min() >= 0.0 and zeta_arr.max() < 1.0):
+        ok = np.isfinite(zeta_arr) & (zeta_arr >= 0.0) & (zeta_arr < 1.0)
         raise ConfigError(f"zeta must lie in [0, 1), got {zeta_arr[~ok][0]!r}")
     return omega, zeta_arr
 
@@ -306,13 +310,18 @@ def _check_initial(value, name: str, shape: tuple[int, ...]) -> np.ndarray:
     if value is None:
         return np.zeros(shape)
     arr = np.asarray(value, dtype=float)
+    if arr.shape == shape:  # the common case: a writable C-contiguous copy, no broadcast view
+        arr = np.array(arr, dtype=float, order="C")
+        if arr.size and not np.isfinite(arr).all():
+            raise ConfigError(f"{name} must be finite, got a non-finite entry")
+        return arr
     try:
         arr = np.broadcast_to(arr, shape)
     except ValueError:
         raise ConfigError(
             f"{name} must broadcast to force.shape[:-1] = {shape}, got shape {arr.shape}"
         ) from None
-    if not np.all(np.isfinite(arr)):
+    if arr.size and not np.isfinite(arr).all():
         raise ConfigError(f"{name} must be finite, got a non-finite entry")
     return np.array(arr, dtype=float, order="C")  # writable copy: one numba signature
 
@@ -513,7 +522,8 @@ _NUMBA_COEFFICIENTS = None
 
 def _numba_coefficients(omega, zeta, dt) -> np.ndarray:
     """Rows ``(a11, a12, b_hold, b_ramp, a21, a22, c_hold, c_ramp)``, shape (8, m), of
-    :func:`step_coefficients`, compiled: the Taylor series of exp(N) term by term for w < 1,
+    :func:`step_coefficients`, compiled: the Taylor series of exp(N) term by term for w < 1
+    (the top two rows only, in scalars: no array per term),
     the closed form otherwise (the formulas of the module docstring; equal to the numpy
     coefficients to round-off)."""
     global _NUMBA_COEFFICIENTS
@@ -524,44 +534,42 @@ def _numba_coefficients(omega, zeta, dt) -> np.ndarray:
         def coefficients(omega, zeta, dt):
             m = omega.size
             out = np.empty((8, m))
-            e = np.empty((2, 4))
             for i in range(m):
                 w = omega[i] * dt
                 z = zeta[i]
                 if w < _SERIES_LIMIT:
-                    n = np.zeros((4, 4))
-                    n[0, 1] = 1.0
-                    n[1, 0] = -(w * w)
-                    n[1, 1] = -2.0 * z * w
-                    n[1, 2] = 1.0
-                    n[2, 3] = 1.0
-                    total = np.eye(4)
-                    term = np.eye(4)
+                    # rows 0 and 1 of exp(N) = Σ_k N^k / k!, each row r advancing by r ← r N / k
+                    # in scalars (N's nonzeros: N01 = 1, N10 = -w², N11 = -2ζw, N12 = N23 = 1)
+                    n10, n11 = -(w * w), -2.0 * z * w
+                    r0, r1, r2, r3 = 1.0, 0.0, 0.0, 0.0  # row 0 of the current term
+                    s0, s1, s2, s3 = 0.0, 1.0, 0.0, 0.0  # row 1
+                    e00, e01, e02, e03 = 1.0, 0.0, 0.0, 0.0
+                    e10, e11, e12, e13 = 0.0, 1.0, 0.0, 0.0
                     for k in range(1, _SERIES_TERMS):
-                        term = (term @ n) / k
-                        total += term
-                    e[:, :] = total[:2, :]
+                        r0, r1, r2, r3 = r1 * n10 / k, (r0 + r1 * n11) / k, r1 / k, r2 / k
+                        s0, s1, s2, s3 = s1 * n10 / k, (s0 + s1 * n11) / k, s1 / k, s2 / k
+                        e00, e01, e02, e03 = e00 + r0, e01 + r1, e02 + r2, e03 + r3
+                        e10, e11, e12, e13 = e10 + s0, e11 + s1, e12 + s2, e13 + s3
                 else:
                     wd = w * np.sqrt(1.0 - z * z)
                     decay = np.exp(-z * w)
                     cos = np.cos(wd)
                     sinc = np.sin(wd) / wd if wd != 0.0 else 1.0
-                    a00 = decay * (cos + z * w * sinc)
-                    a01 = decay * sinc
-                    a10 = -(w * w) * decay * sinc
-                    a11 = decay * (cos - z * w * sinc)
-                    p1_0 = (-2.0 * z * w * a01 - (a11 - 1.0)) / (w * w)
-                    p2_0 = (-2.0 * z * w * p1_0 - (a01 - 1.0)) / (w * w)
-                    e[0, 0], e[0, 1], e[0, 2], e[0, 3] = a00, a01, p1_0, p2_0
-                    e[1, 0], e[1, 1], e[1, 2], e[1, 3] = a10, a11, a01, p1_0
-                out[0, i] = e[0, 0]
-                out[1, i] = dt * e[0, 1]
-                out[2, i] = dt * dt * e[0, 2]
-                out[3, i] = dt * dt * e[0, 3]
-                out[4, i] = e[1, 0] / dt
-                out[5, i] = e[1, 1]
-                out[6, i] = dt * e[1, 2]
-                out[7, i] = dt * e[1, 3]
+                    e00 = decay * (cos + z * w * sinc)
+                    e01 = decay * sinc
+                    e10 = -(w * w) * decay * sinc
+                    e11 = decay * (cos - z * w * sinc)
+                    e02 = (-2.0 * z * w * e01 - (e11 - 1.0)) / (w * w)
+                    e03 = (-2.0 * z * w * e02 - (e01 - 1.0)) / (w * w)
+                    e12, e13 = e01, e02
+                out[0, i] = e00
+                out[1, i] = dt * e01
+                out[2, i] = dt * dt * e02
+                out[3, i] = dt * dt * e03
+                out[4, i] = e10 / dt
+                out[5, i] = e11
+                out[6, i] = dt * e12
+                out[7, i] = dt * e13
             return out
 
         _NUMBA_COEFFICIENTS = coefficients
