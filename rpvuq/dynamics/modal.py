@@ -444,8 +444,13 @@ def _numba_kernel(parallel: bool):
 
         tasks = prange if parallel else range
 
-        @njit(parallel=parallel, cache=True)
+        @njit(parallel=parallel, cache=True, fastmath={"contract"})
         def kernel(force, coef, damp, stiff, q0, qd0, q, qd, qdd, want_q, want_qd, want_qdd):
+            # fastmath "contract" only: a * x + b fused into one FMA (one rounding instead of
+            # two; no reassociation, no finite-math assumptions). The recursion is bound by its
+            # arithmetic (about 15 operations per lane and step on scalars), not by memory,
+            # for q alone: fused, 0.054 -> 0.049 s for 16 x 100 x 20,000 lanes (q only, 2
+            # threads, load average 3.5), samples within 1.2e-15 relative of the unfused ones.
             # Four lanes per task, each lane's state, load sample and coefficients in local
             # scalars (registers): four independent dependency chains per step, interleaved
             # by the compiler, with no load or store on a chain. Every lane still reads and
