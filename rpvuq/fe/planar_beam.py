@@ -20,6 +20,7 @@ The matrices are banded (half-bandwidth 3) but stored dense: for the beams this 
 cheapest exact route to the lowest modes (:func:`planar_beam_modes`).
 """
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -109,7 +110,7 @@ def planar_beam(length, flexural_rigidity, mass_per_length, supports, elements) 
     values = {"length": length, "flexural_rigidity": flexural_rigidity}
     values["mass_per_length"] = mass_per_length
     for name, value in values.items():
-        if not (isinstance(value, int | float | np.number) and np.isfinite(value) and value > 0):
+        if not (isinstance(value, int | float | np.number) and math.isfinite(value) and value > 0):
             raise ConfigError(f"{name} = {value!r} is not accepted: expected a finite number > 0")
     if supports not in PLANAR_SUPPORTS:
         raise ConfigError(
@@ -142,21 +143,23 @@ def planar_beam(length, flexural_rigidity, mass_per_length, supports, elements) 
         ]
     )
     n_dof = 2 * (n_el + 1)
-    k_full = np.zeros((n_dof, n_dof))
-    m_full = np.zeros((n_dof, n_dof))
-    # element e adds its 4 × 4 block at rows/columns 2e … 2e + 3: a strided (n_el, 4, 4) view
-    # of the blocks, filled in two passes (even, then odd elements: blocks that do not overlap)
-    for full, block in ((k_full, ke), (m_full, me)):
-        step = full.strides
-        blocks = np.lib.stride_tricks.as_strided(
-            full, shape=(n_el, 4, 4), strides=(2 * (step[0] + step[1]), step[0], step[1])
-        )
-        blocks[0::2] += block
-        blocks[1::2] += block
+    # element e adds its 4 × 4 block at rows/columns 2e … 2e + 3: one bincount of both
+    # matrices (M after K, offset by n_dof²) on the flat indices of every block entry, which
+    # sums the entries of a shared node in element order, as adding the blocks one by one would
+    local = np.arange(4)
+    base = 2 * np.arange(n_el)[:, None, None] * (n_dof + 1)  # (n_el, 1, 1): entry (2e, 2e)
+    flat = (base + local[:, None] * n_dof + local[None, :]).ravel()
+    size = n_dof * n_dof
+    both = np.bincount(
+        np.concatenate([flat, flat + size]),
+        weights=np.concatenate([np.tile(ke.ravel(), n_el), np.tile(me.ravel(), n_el)]),
+        minlength=2 * size,
+    ).reshape(2, n_dof, n_dof)
     fixed = [2 * (node % (n_el + 1)) + dof for node, dof in PLANAR_SUPPORTS[supports]]
     is_free = np.ones(n_dof, bool)
     is_free[fixed] = False
     free = np.flatnonzero(is_free)
+    reduced = both.take(free, axis=1).take(free, axis=2)
     nodes = np.arange(n_el + 1)
     line = BeamLine(
         coordinates=np.linspace(0.0, float(length), n_el + 1),
@@ -170,8 +173,8 @@ def planar_beam(length, flexural_rigidity, mass_per_length, supports, elements) 
         mass_per_length=m,
         supports=supports,
         elements=n_el,
-        stiffness=k_full[np.ix_(free, free)],
-        mass=m_full[np.ix_(free, free)],
+        stiffness=reduced[0],
+        mass=reduced[1],
         free=free,
         line=line,
         midspan_dof=n_el,  # 2 (n_el / 2): the w dof of the middle node

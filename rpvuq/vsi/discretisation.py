@@ -133,9 +133,9 @@ class BeamDiscretisation:
     def _combine(self, dofs, coefficients):
         """Σ_k coefficients[:, k] basis[dofs[:, k]]: (p, n) from (p, 4) dofs and coefficients,
         one (p, n) temporary at a time."""
-        out = coefficients[:, :1] * self.basis[dofs[:, 0]]
+        out = coefficients[:, :1] * self.basis.take(dofs[:, 0], axis=0)
         for k in range(1, dofs.shape[1]):
-            out += coefficients[:, k : k + 1] * self.basis[dofs[:, k]]
+            out += coefficients[:, k : k + 1] * self.basis.take(dofs[:, k], axis=0)
         return out
 
     def surface(self, x, coords, velocities, accelerations, speed, acceleration):
@@ -197,9 +197,15 @@ class BeamDiscretisation:
         dofs, n_rows = self.line.deflection_rows(x.ravel())
         force = np.broadcast_to(np.asarray(force, float), x.shape).reshape(-1, 1)
         # Σ_i N(x_i)ᵀ P_i with the force folded into the line coefficients first: (p, 4) work
-        # before the (p, n) gather instead of after it
-        rows = self._combine(dofs, n_rows * force).reshape(n_v, nt, self.n)
-        return -rows.sum(axis=0).T
+        # before the (n, p) contraction with the gathered basis rows (p, 4, n), written
+        # straight into the (n, p) layout of the result (C-contiguous along time)
+        coefficients = -(n_rows * force)
+        # (take along axis 0 is several times cheaper than fancy indexing with a 2-D index)
+        gathered = self.basis.take(dofs.ravel(), axis=0).reshape(*dofs.shape, self.n)
+        rows = np.einsum("pk,pkn->np", coefficients, gathered)
+        if n_v == 1:
+            return rows
+        return rows.reshape(self.n, n_v, nt).sum(axis=1)
 
     def static(self, load):
         """Static generalised displacement K⁻¹ f for a load f (n,) or (n, k)."""
@@ -423,14 +429,15 @@ def beam_under_moving_loads(disc, x, force, time_step, d0, *, method="newmark"):
     d, d_dot, d_ddot : ndarray, shape (n, nt)
     """
     force = np.broadcast_to(np.asarray(force, float), np.shape(x))
-    weights = free_end_crossing_weights(disc, x)
-    load = disc.moving_load(x, force * weights)
+    # no free end (a supported beam): every weight is 1, nothing to weigh or to add back
+    weights = free_end_crossing_weights(disc, x) if disc.free_ends.any() else None
+    load = disc.moving_load(x, force if weights is None else force * weights)
     if isinstance(d0, str) and d0 == "static":
         # the static state under the (true) forces at t = 0: the first load sample when its
         # weights are 1 (no free-end crossing next to it)
         first = (
             load[:, 0]
-            if np.all(weights[:, 0] == 1.0)
+            if weights is None or np.all(weights[:, 0] == 1.0)
             else disc.moving_load(x[:, :1], force[:, :1])[:, 0]
         )
         d0 = disc.static(first)
@@ -451,8 +458,8 @@ def beam_under_moving_loads(disc, x, force, time_step, d0, *, method="newmark"):
             method=method,
         )
         d, dd, ddd = (np.asarray(h) for h in (hist.u, hist.v, hist.a))
-    cols = np.flatnonzero(np.any(weights != 1.0, axis=0))
-    if cols.size:
+    cols = () if weights is None else np.flatnonzero(np.any(weights != 1.0, axis=0))
+    if len(cols):
         missing = disc.moving_load(x[:, cols], (force * (1.0 - weights))[:, cols])  # (n, k)
         if disc.method == "modal":
             ddd[:, cols] += missing

@@ -22,6 +22,7 @@ directly on arrays, without the case layer: with :func:`rpvuq.fe.planar_beam.pla
 microseconds.
 """
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -115,18 +116,18 @@ def moving_force_response(
             "per force in each"
         )
     v, a = float(speed), float(acceleration)
-    if not (np.isfinite(v) and np.isfinite(a)):
+    if not (math.isfinite(v) and math.isfinite(a)):
         raise ConfigError(f"speed = {speed!r}, acceleration = {acceleration!r}: expected finite")
     dt = float(time_step)
-    if not (np.isfinite(dt) and dt > 0.0):
+    if not (math.isfinite(dt) and dt > 0.0):
         raise ConfigError(f"time_step = {time_step!r} is not accepted: expected a number > 0 [s]")
     if isinstance(n_steps, bool) or not isinstance(n_steps, int | np.integer) or n_steps < 1:
         raise ConfigError(f"n_steps = {n_steps!r} is not accepted: expected an integer >= 1")
     time = dt * np.arange(int(n_steps) + 1)
     # x_i(t) = position_i + s(t), s as rpvuq.vsi.motion.MotionProfile.displacement
     x = position[:, None] + (v * time + 0.5 * a * time * time)[None, :]
-    load = np.broadcast_to(force[:, None], x.shape)
-    d, dd, ddd = beam_under_moving_loads(disc, x, load, dt, "static", method=method)
+    # (n_v, 1): beam_under_moving_loads broadcasts it along time
+    d, dd, ddd = beam_under_moving_loads(disc, x, force[:, None], dt, "static", method=method)
     return MovingForceResponse(
         time=time,
         position=x,
