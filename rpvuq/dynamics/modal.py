@@ -407,7 +407,7 @@ def integrate_modal(
     )
     shape = force.shape
     m, nt = shape[-2], shape[-1]
-    n_batch = int(np.prod(shape[:-2], dtype=np.int64))
+    n_batch = math.prod(shape[:-2])
     out = {name: (np.empty(shape) if name in wanted else None) for name in OUTPUTS}
 
     def lanes(arr):

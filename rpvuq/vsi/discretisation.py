@@ -240,6 +240,13 @@ def _check_ratio(damping_ratio):
     return zeta
 
 
+def _diagonal(values):
+    """The dense diagonal matrix of ``values`` (m,): ``np.diag`` without its generality."""
+    out = np.zeros((values.size, values.size))
+    out.flat[:: values.size + 1] = values
+    return out
+
+
 def modal_discretisation(model, modes: int, damping_ratio: float) -> BeamDiscretisation:
     """The beam in its lowest ``modes`` mass-normalised modes with modal damping.
 
@@ -277,7 +284,7 @@ def modal_discretisation(model, modes: int, damping_ratio: float) -> BeamDiscret
         omega = np.asarray(basis.omega, float)
         zetas = np.asarray(modal_damping(basis, zeta), float)
         shapes = np.asarray(basis.shapes, float)
-    if model.supports != "free" and np.any(rigid):
+    if model.supports != "free" and rigid.any():
         # A supported beam has no rigid-body mode: a mode classed as one is an elastic mode below
         # the rigid-body tolerance of the eigensolver, and integrating it as a free rigid body
         # would give wrong numbers silently.
@@ -289,9 +296,9 @@ def modal_discretisation(model, modes: int, damping_ratio: float) -> BeamDiscret
         )
     return BeamDiscretisation(
         method="modal",
-        mass=np.eye(omega.size),
-        damping=np.diag(2.0 * zetas * omega),
-        stiffness=np.diag(omega**2),
+        mass=_diagonal(np.ones(omega.size)),
+        damping=_diagonal(2.0 * zetas * omega),
+        stiffness=_diagonal(omega**2),
         basis=shapes,
         line=model.line,
         midspan=shapes[model.midspan_dof].copy(),
