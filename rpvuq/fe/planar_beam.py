@@ -150,9 +150,10 @@ def planar_beam(length, flexural_rigidity, mass_per_length, supports, elements) 
     base = 2 * np.arange(n_el)[:, None, None] * (n_dof + 1)  # (n_el, 1, 1): entry (2e, 2e)
     flat = (base + local[:, None] * n_dof + local[None, :]).ravel()
     size = n_dof * n_dof
+    blocks = np.stack([ke.ravel(), me.ravel()])[:, None, :]  # (2, 1, 16)
     both = np.bincount(
-        np.concatenate([flat, flat + size]),
-        weights=np.concatenate([np.tile(ke.ravel(), n_el), np.tile(me.ravel(), n_el)]),
+        (flat[None, :] + np.array([[0], [size]])).ravel(),
+        weights=(np.ones((2, n_el, 1)) * blocks).ravel(),  # every element's blocks (exact)
         minlength=2 * size,
     ).reshape(2, n_dof, n_dof)
     fixed = [2 * (node % (n_el + 1)) + dof for node, dof in PLANAR_SUPPORTS[supports]]
@@ -161,8 +162,11 @@ def planar_beam(length, flexural_rigidity, mass_per_length, supports, elements) 
     free = np.flatnonzero(is_free)
     reduced = both.take(free, axis=1).take(free, axis=2)
     nodes = np.arange(n_el + 1)
+    # np.linspace(0, length, n_el + 1), bitwise: arange times the step, the last one exact
+    coordinates = nodes * h
+    coordinates[-1] = float(length)
     line = BeamLine(
-        coordinates=np.linspace(0.0, float(length), n_el + 1),
+        coordinates=coordinates,
         displacement_dofs=2 * nodes,
         rotation_dofs=2 * nodes + 1,
         rotation_sign=-1,

@@ -113,7 +113,7 @@ class BeamDiscretisation:
         # at the first and last node the Hermite deflection row is 1 on the node's w dof and 0
         # elsewhere, so N(end) is the basis row of that dof
         disp = self.line.displacement_dofs
-        return np.array([np.any(self.basis[disp[0]] != 0.0), np.any(self.basis[disp[-1]] != 0.0)])
+        return self.basis.take([disp[0], disp[-1]], axis=0).any(axis=1)
 
     def rows(self, x) -> ContactRows:
         """Shape rows at contact points ``x`` (p,) [m]; see :class:`ContactRows`."""
@@ -195,11 +195,13 @@ class BeamDiscretisation:
         x = np.asarray(x, float)
         n_v, nt = x.shape
         dofs, n_rows = self.line.deflection_rows(x.ravel())
-        force = np.broadcast_to(np.asarray(force, float), x.shape).reshape(-1, 1)
+        force = np.asarray(force, float)
+        if np.broadcast_shapes(force.shape, x.shape) != x.shape:
+            raise ConfigError(f"force has shape {force.shape}: expected to broadcast to {x.shape}")
         # Σ_i N(x_i)ᵀ P_i with the force folded into the line coefficients first: (p, 4) work
         # before the (n, p) contraction with the gathered basis rows (p, 4, n), written
         # straight into the (n, p) layout of the result (C-contiguous along time)
-        coefficients = -(n_rows * force)
+        coefficients = -(n_rows.reshape(n_v, nt, 4) * force[..., None]).reshape(-1, 4)
         # (take along axis 0 is several times cheaper than fancy indexing with a 2-D index)
         gathered = self.basis.take(dofs.ravel(), axis=0).reshape(*dofs.shape, self.n)
         rows = np.einsum("pk,pkn->np", coefficients, gathered)
@@ -210,12 +212,12 @@ class BeamDiscretisation:
     def static(self, load):
         """Static generalised displacement K⁻¹ f for a load f (n,) or (n, k)."""
         load = np.asarray(load, float)
-        if not np.any(load):
+        if not load.any():
             return np.zeros_like(load)
         if self.is_sparse:
             return spla.spsolve(self.stiffness.tocsc(), load)
         if self.omega is not None:
-            if np.any(self.omega <= 0.0):
+            if self.omega.min() <= 0.0:
                 raise ConfigError(
                     "the beam has rigid-body modes: a static initial state under the vehicles at "
                     "t = 0 does not exist; accepted are supported beams"
@@ -435,16 +437,18 @@ def beam_under_moving_loads(disc, x, force, time_step, d0, *, method="newmark"):
     -------
     d, d_dot, d_ddot : ndarray, shape (n, nt)
     """
-    force = np.broadcast_to(np.asarray(force, float), np.shape(x))
     # no free end (a supported beam): every weight is 1, nothing to weigh or to add back
-    weights = free_end_crossing_weights(disc, x) if disc.free_ends.any() else None
+    weights = None
+    if disc.free_ends.any():
+        weights = free_end_crossing_weights(disc, x)
+        force = np.broadcast_to(np.asarray(force, float), np.shape(x))
     load = disc.moving_load(x, force if weights is None else force * weights)
     if isinstance(d0, str) and d0 == "static":
         # the static state under the (true) forces at t = 0: the first load sample when its
         # weights are 1 (no free-end crossing next to it)
         first = (
             load[:, 0]
-            if weights is None or np.all(weights[:, 0] == 1.0)
+            if weights is None or (weights[:, 0] == 1.0).all()
             else disc.moving_load(x[:, :1], force[:, :1])[:, 0]
         )
         d0 = disc.static(first)

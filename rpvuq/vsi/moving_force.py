@@ -59,8 +59,10 @@ class MovingForceResponse:
 
 
 def _finite_vector(name, value):
-    arr = np.atleast_1d(np.asarray(value, dtype=float))
-    if arr.ndim != 1 or not np.all(np.isfinite(arr)):
+    arr = np.asarray(value, dtype=float)
+    if arr.ndim == 0:
+        arr = arr.reshape(1)
+    if arr.ndim != 1 or not np.isfinite(arr).all():
         raise ConfigError(
             f"{name} = {value!r} is not accepted: expected finite numbers, shape (n_v,)"
         )
