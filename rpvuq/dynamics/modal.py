@@ -185,7 +185,7 @@ def _check_modes(omega, zeta) -> tuple[np.ndarray, np.ndarray]:
         raise ConfigError(f"omega must be a 1-D array (m,) in rad/s, got shape {omega.shape}")
     # min/max: one pass each, NaN fails both comparisons (cheaper than isfinite + any on the
     # few modes of a small problem, where the checks are most of the call)
-    if omega.size and not (omega.min() >= 0.0 and omega.max() < np.inf):
+    if omega.size and not (omega.min() >= 0.0 and omega.max() < math.inf):
         bad = omega[~(np.isfinite(omega) & (omega >= 0.0))][0]
         raise ConfigError(f"omega must be finite and >= 0 rad/s, got {bad!r}")
     zeta_arr = np.asarray(zeta, dtype=float)
@@ -207,7 +207,7 @@ def _check_dt(dt) -> float:
         dt = float(dt)
     except (TypeError, ValueError):
         raise ConfigError(f"dt must be a positive number of seconds, got {dt!r}") from None
-    if not (np.isfinite(dt) and dt > 0.0):
+    if not (math.isfinite(dt) and dt > 0.0):
         raise ConfigError(f"dt must be a positive finite number of seconds, got {dt!r}")
     return dt
 

@@ -126,36 +126,38 @@ def planar_beam(length, flexural_rigidity, mass_per_length, supports, elements) 
     n_el = int(elements)
     h = float(length) / n_el
     ei, m = float(flexural_rigidity), float(mass_per_length)
-    ke = (ei / h**3) * np.array(
-        [
-            [12.0, -6 * h, -12.0, -6 * h],
-            [-6 * h, 4 * h * h, 6 * h, 2 * h * h],
-            [-12.0, 6 * h, 12.0, 6 * h],
-            [-6 * h, 2 * h * h, 6 * h, 4 * h * h],
-        ]
-    )
-    me = (m * h / 420.0) * np.array(
-        [
-            [156.0, -22 * h, 54.0, 13 * h],
-            [-22 * h, 4 * h * h, -13 * h, -3 * h * h],
-            [54.0, -13 * h, 156.0, 22 * h],
-            [13 * h, -3 * h * h, 22 * h, 4 * h * h],
-        ]
+    # K_e and M_e (module docstring) in one array, each scaled by its own factor
+    blocks = (
+        np.array(
+            [
+                [
+                    [12.0, -6 * h, -12.0, -6 * h],
+                    [-6 * h, 4 * h * h, 6 * h, 2 * h * h],
+                    [-12.0, 6 * h, 12.0, 6 * h],
+                    [-6 * h, 2 * h * h, 6 * h, 4 * h * h],
+                ],
+                [
+                    [156.0, -22 * h, 54.0, 13 * h],
+                    [-22 * h, 4 * h * h, -13 * h, -3 * h * h],
+                    [54.0, -13 * h, 156.0, 22 * h],
+                    [13 * h, -3 * h * h, 22 * h, 4 * h * h],
+                ],
+            ]
+        )
+        * np.array([ei / h**3, m * h / 420.0])[:, None, None]
     )
     n_dof = 2 * (n_el + 1)
-    # element e adds its 4 × 4 block at rows/columns 2e … 2e + 3: one bincount of both
-    # matrices (M after K, offset by n_dof²) on the flat indices of every block entry, which
-    # sums the entries of a shared node in element order, as adding the blocks one by one would
-    local = np.arange(4)
-    base = 2 * np.arange(n_el)[:, None, None] * (n_dof + 1)  # (n_el, 1, 1): entry (2e, 2e)
-    flat = (base + local[:, None] * n_dof + local[None, :]).ravel()
-    size = n_dof * n_dof
-    blocks = np.stack([ke.ravel(), me.ravel()])[:, None, :]  # (2, 1, 16)
-    both = np.bincount(
-        (flat[None, :] + np.array([[0], [size]])).ravel(),
-        weights=(np.ones((2, n_el, 1)) * blocks).ravel(),  # every element's blocks (exact)
-        minlength=2 * size,
-    ).reshape(2, n_dof, n_dof)
+    # element e adds its 4 × 4 blocks at rows/columns 2e … 2e + 3 of K and M: strided views
+    # (2, elements, 4, 4) of the blocks, filled in two passes (even, then odd elements: blocks
+    # that do not overlap), which sums the entries of a shared node in element order
+    both = np.zeros((2, n_dof, n_dof))
+    item = both.itemsize
+    strides = (n_dof * n_dof * item, 4 * (n_dof + 1) * item, n_dof * item, item)
+    for first in (0, 1):
+        count = (n_el - first + 1) // 2
+        offset = 2 * first * (n_dof + 1) * item
+        view = np.ndarray((2, count, 4, 4), buffer=both, offset=offset, strides=strides)
+        view += blocks[:, None]
     fixed = [2 * (node % (n_el + 1)) + dof for node, dof in PLANAR_SUPPORTS[supports]]
     is_free = np.ones(n_dof, bool)
     is_free[fixed] = False
@@ -235,9 +237,10 @@ def planar_beam_modes(beam: PlanarBeam, n_modes: int) -> tuple[np.ndarray, np.nd
     lam = sigma + 1.0 / mu
     vec = vec / np.sqrt(mu)
     omega = np.sqrt(np.where(lam >= (2.0 * np.pi * _RIGID_HZ) ** 2, lam, 0.0))
-    shapes = np.zeros((beam.n_dof, int(n_modes)))
+    shapes = np.zeros((beam.n_dof, k))
     shapes[beam.free] = vec
     w = shapes[0::2]
-    sign = np.sign(w[np.argmax(np.abs(w), axis=0), np.arange(int(n_modes))])
-    shapes *= np.where(sign == 0.0, 1.0, sign)
+    # the sign of each mode's largest w entry (+ for a zero one), as a factor of ±1 (exact)
+    largest = w.take(np.abs(w).argmax(axis=0) * k + np.arange(k))
+    shapes *= np.where(largest < 0.0, -1.0, 1.0)
     return omega, shapes

@@ -196,12 +196,13 @@ class BeamDiscretisation:
         n_v, nt = x.shape
         dofs, n_rows = self.line.deflection_rows(x.ravel())
         force = np.asarray(force, float)
-        if np.broadcast_shapes(force.shape, x.shape) != x.shape:
-            raise ConfigError(f"force has shape {force.shape}: expected to broadcast to {x.shape}")
         # Σ_i N(x_i)ᵀ P_i with the force folded into the line coefficients first: (p, 4) work
         # before the (n, p) contraction with the gathered basis rows (p, 4, n), written
         # straight into the (n, p) layout of the result (C-contiguous along time)
-        coefficients = -(n_rows.reshape(n_v, nt, 4) * force[..., None]).reshape(-1, 4)
+        coefficients = n_rows.reshape(n_v, nt, 4) * force[..., None]
+        if coefficients.shape != (n_v, nt, 4):
+            raise ConfigError(f"force has shape {force.shape}: expected to broadcast to {x.shape}")
+        coefficients = -coefficients.reshape(-1, 4)
         # (take along axis 0 is several times cheaper than fancy indexing with a 2-D index)
         gathered = self.basis.take(dofs.ravel(), axis=0).reshape(*dofs.shape, self.n)
         rows = np.einsum("pk,pkn->np", coefficients, gathered)
@@ -455,7 +456,7 @@ def beam_under_moving_loads(disc, x, force, time_step, d0, *, method="newmark"):
     nt = load.shape[-1]
     if disc.method == "modal":
         hist = integrate_modal(disc.omega, disc.zeta, load, time_step, q0=d0, qd0=np.zeros_like(d0))
-        d, dd, ddd = (np.asarray(h) for h in (hist.q, hist.qd, hist.qdd))
+        d, dd, ddd = hist.q, hist.qd, hist.qdd
     else:
         hist = integrate_direct(
             disc.mass,

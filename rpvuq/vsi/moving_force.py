@@ -127,7 +127,8 @@ def moving_force_response(
         raise ConfigError(f"n_steps = {n_steps!r} is not accepted: expected an integer >= 1")
     time = dt * np.arange(int(n_steps) + 1)
     # x_i(t) = position_i + s(t), s as rpvuq.vsi.motion.MotionProfile.displacement
-    x = position[:, None] + (v * time + 0.5 * a * time * time)[None, :]
+    travel = v * time if a == 0.0 else v * time + 0.5 * a * time * time
+    x = position[:, None] + travel[None, :]
     # (n_v, 1): beam_under_moving_loads broadcasts it along time
     d, dd, ddd = beam_under_moving_loads(disc, x, force[:, None], dt, "static", method=method)
     return MovingForceResponse(
