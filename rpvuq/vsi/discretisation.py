@@ -243,11 +243,14 @@ def _check_ratio(damping_ratio):
     return zeta
 
 
-def _diagonal(values):
-    """The dense diagonal matrix of ``values`` (m,): ``np.diag`` without its generality."""
-    out = np.zeros((values.size, values.size))
-    out.flat[:: values.size + 1] = values
-    return out
+def _diagonals(*values):
+    """Dense diagonal matrices of equal-length vectors ``values`` (each (m,)): views of one
+    zeroed (k, m, m) array with the diagonals set in one assignment (``np.diag`` k times
+    costs several times more for a few modes)."""
+    m = values[0].size
+    out = np.zeros((len(values), m, m))
+    out.reshape(len(values), m * m)[:, :: m + 1] = values
+    return tuple(out)
 
 
 def modal_discretisation(model, modes: int, damping_ratio: float) -> BeamDiscretisation:
@@ -297,11 +300,12 @@ def modal_discretisation(model, modes: int, damping_ratio: float) -> BeamDiscret
             "has an elastic mode below the rigid-body tolerance of the modal analysis (1 mHz); "
             "accepted: beams whose first natural frequency is above 1 mHz"
         )
+    mass, damping, stiffness = _diagonals(np.ones(omega.size), 2.0 * zetas * omega, omega**2)
     return BeamDiscretisation(
         method="modal",
-        mass=_diagonal(np.ones(omega.size)),
-        damping=_diagonal(2.0 * zetas * omega),
-        stiffness=_diagonal(omega**2),
+        mass=mass,
+        damping=damping,
+        stiffness=stiffness,
         basis=shapes,
         line=model.line,
         midspan=shapes[model.midspan_dof].copy(),
