@@ -37,6 +37,17 @@ What bounds the targets: lfilter's own time for q alone is 10–15× the floor (
 two arrays), so 10× lfilter there needs rpvuq within about 1.0–1.5× of the floor; with other
 work on both cores rpvuq's kernel runs at 1.3–3.6× the floor measured beside it.
 
+Why q alone is further from its floor than the three outputs (2026-12-20): q alone moves half the
+bytes of the three outputs but does the same recursion (the velocity is part of the state), so
+its kernel is bound by arithmetic, not by memory: about 15 floating-point operations per lane and
+step on scalars (0.136 s for 1.28e8 lane-steps on 2 threads in the quiet run, about 6–7 cycles
+per lane-step per thread), against the three outputs' 0.176 s at 1.15× their floor. Compiling
+the kernel with fused multiply-adds only (numba ``fastmath={"contract"}``: no reassociation)
+takes a third of the operations off: 16 × 100 × 20,000, q alone, 0.054 → 0.049 s in alternating
+runs at load 3.5 (three outputs unchanged within the noise), samples within 1.2e-15 relative of
+before. The rest would need the lanes in SIMD registers (a tile-transposed kernel with the lane
+loop innermost, tried: numba did not vectorise it and it ran 4× slower), left undone.
+
 Sizes: 64 × 100 × 20,000 (1 GB per float64 array, about 8 GB in all; the batch is cut where the
 machine has less free memory, and the row says so); quick: 4 × 100 × 5,000. Part of
 ``experiments/benchmarks/run.py`` (``--only modal_integration``).
