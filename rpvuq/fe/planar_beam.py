@@ -32,6 +32,7 @@ from rpvuq.fe.shape import BeamLine
 __all__ = ["PLANAR_SUPPORTS", "PlanarBeam", "planar_beam", "planar_beam_modes"]
 
 _SHIFT_HZ = 0.1  # shift of the inverted pencil [Hz] (rpvuq.fe.modal's default)
+_ALL_PAIRS_UP_TO = 32  # free dofs up to which all eigenpairs are computed (dsygvd)
 _RIGID_HZ = 1e-3  # modes below this frequency [Hz] are rigid-body modes (as rpvuq.fe.modal)
 
 #: Restrained (node, local dof) pairs per support condition: local dof 0 is w, 1 is ry; node 0
@@ -191,7 +192,8 @@ def planar_beam_modes(beam: PlanarBeam, n_modes: int) -> tuple[np.ndarray, np.nd
     """The lowest ``n_modes`` natural modes of the planar beam, mass-normalised.
 
     Solves ``K φ = ω² M φ`` on the free dofs with LAPACK ``dsygvx`` (dense, only the wanted
-    eigenpairs) on the inverted pencil ``M φ = μ (K - σ M) φ`` (σ = -(2π · 0.1 Hz)²), so that the
+    eigenpairs; up to 32 free dofs ``dsygvd``, all of them, which is cheaper there) on the
+    inverted pencil ``M φ = μ (K - σ M) φ`` (σ = -(2π · 0.1 Hz)²), so that the
     lowest frequencies come out to round-off relative to themselves. Modes below 1 mHz (the
     rigid-body modes of a free beam, which come out as round-off) get ``ω = 0``, the rule of
     :func:`rpvuq.fe.modal.modal_analysis`.
@@ -225,12 +227,21 @@ def planar_beam_modes(beam: PlanarBeam, n_modes: int) -> tuple[np.ndarray, np.nd
     # round-off relative to the largest eigenvalue)
     k, m = int(n_modes), beam.mass
     sigma = -((2.0 * np.pi * _SHIFT_HZ) ** 2)
-    mu, vec, _found, _ifail, info = lapack.dsygvx(
-        m, beam.stiffness - sigma * m, range="I", il=n - k + 1, iu=n, uplo="L"
-    )
+    shifted = beam.stiffness - sigma * m
+    if n <= _ALL_PAIRS_UP_TO:
+        # a small pencil: all eigenpairs by divide and conquer (dsygvd) cost less than the
+        # bisection and inverse iteration of dsygvx for a few of them (6 against 9 µs, n = 8)
+        routine = "dsygvd"
+        mu, vec, info = lapack.dsygvd(m, shifted, uplo="L")
+        mu, vec = mu[n - k :], vec[:, n - k :]
+    else:
+        routine = "dsygvx"
+        mu, vec, _found, _ifail, info = lapack.dsygvx(
+            m, shifted, range="I", il=n - k + 1, iu=n, uplo="L"
+        )
     if info != 0:
         raise ConfigError(
-            f"beam: the eigensolver failed (LAPACK dsygvx info = {info}); the planar beam's "
+            f"beam: the eigensolver failed (LAPACK {routine} info = {info}); the planar beam's "
             "stiffness must be positive semi-definite and its mass positive definite"
         )
     mu, vec = mu[k - 1 :: -1], vec[:, k - 1 :: -1]
