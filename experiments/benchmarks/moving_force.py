@@ -47,18 +47,20 @@ entries, not arithmetic, is what remains (``rpvuq/estimate`` 150–850).
 Profile (timeit of each kernel call and cProfile of 3,000 runs, 2026-12-20, the 2-core VM at
 load average 1–2) of the target case alpha 0.25, 1e-3 (4 elements, 4 modes, 162 samples), 0.25
 ms in the quiet full run of 00:34: ``planar_beam`` 47 µs (of which the ``BeamLine`` checks 18
-µs and two ``as_strided`` views and ``np.tile``-free index work the rest), the modal basis 27 µs
-(``dsygvx`` 10 µs), ``moving_force_response`` 135 µs: the moving load 48 µs (the Hermite rows of
-``BeamLine.deflection_rows`` 28 µs, the basis gather by 2-D fancy indexing 15 µs),
-``integrate_modal`` 45 µs (its compiled step coefficients 17 µs: a 4 × 4 array product and
+µs, the two ``as_strided`` views and the reduction to the free dofs most of the rest), the
+modal basis 27 µs (``dsygvx`` 10 µs), ``moving_force_response`` 135 µs: the moving load 48 µs
+(the Hermite rows of ``BeamLine.deflection_rows`` 28 µs, the basis gather by 2-D fancy indexing
+15 µs), ``integrate_modal`` 45 µs (its compiled step coefficients 17 µs: a 4 × 4 array product and
 allocation per series term; its argument checks 17 µs; the kernel itself 4 µs), argument checks
 and the free-end weights of a supported beam the rest. Changes: the series in scalars (1.3 µs),
 checks by min/max and ``math.isfinite``, the basis gathered by ``take`` and contracted by one
 ``einsum`` into the (modes, samples) layout, no weights where the beam has no free end, the
 element blocks of K and M in one array filled through strided ``ndarray`` views (bitwise equal),
-the diagonal modal matrices as views of one array. After: 0.173 ms (``--only moving_force``,
-00:47 UTC, load 1.5–1.9), of which ``deflection_rows`` and the ``BeamLine`` checks (in
-``rpvuq.fe.shape``, about 45 µs together) and LAPACK (10 µs) are now the largest single items.
+the diagonal modal matrices as views of one array, ``dsygvd`` (all pairs) for up to 32 free
+dofs (6 µs against ``dsygvx``'s 9 µs at 8 dofs). After: 0.173 ms (``--only moving_force``,
+00:47 UTC, load 1.5–1.9, before the last two changes), 53–55× OpenSees in four runs at load
+1.5–3; ``deflection_rows`` and the ``BeamLine`` checks (in ``rpvuq.fe.shape``, about 45 µs
+together) are now the largest single items.
 
 Part of ``experiments/benchmarks/run.py``; ``--only moving_force`` runs it alone.
 """
