@@ -20,6 +20,7 @@ The matrices are banded (half-bandwidth 3) but stored dense: for the beams this 
 cheapest exact route to the lowest modes (:func:`planar_beam_modes`).
 """
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -31,6 +32,7 @@ from rpvuq.fe.shape import BeamLine
 __all__ = ["PLANAR_SUPPORTS", "PlanarBeam", "planar_beam", "planar_beam_modes"]
 
 _SHIFT_HZ = 0.1  # shift of the inverted pencil [Hz] (rpvuq.fe.modal's default)
+_ALL_PAIRS_UP_TO = 32  # free dofs up to which all eigenpairs are computed (dsygvd)
 _RIGID_HZ = 1e-3  # modes below this frequency [Hz] are rigid-body modes (as rpvuq.fe.modal)
 
 #: Restrained (node, local dof) pairs per support condition: local dof 0 is w, 1 is ry; node 0
@@ -109,7 +111,7 @@ def planar_beam(length, flexural_rigidity, mass_per_length, supports, elements) 
     values = {"length": length, "flexural_rigidity": flexural_rigidity}
     values["mass_per_length"] = mass_per_length
     for name, value in values.items():
-        if not (isinstance(value, int | float | np.number) and np.isfinite(value) and value > 0):
+        if not (isinstance(value, int | float | np.number) and math.isfinite(value) and value > 0):
             raise ConfigError(f"{name} = {value!r} is not accepted: expected a finite number > 0")
     if supports not in PLANAR_SUPPORTS:
         raise ConfigError(
@@ -125,41 +127,49 @@ def planar_beam(length, flexural_rigidity, mass_per_length, supports, elements) 
     n_el = int(elements)
     h = float(length) / n_el
     ei, m = float(flexural_rigidity), float(mass_per_length)
-    ke = (ei / h**3) * np.array(
-        [
-            [12.0, -6 * h, -12.0, -6 * h],
-            [-6 * h, 4 * h * h, 6 * h, 2 * h * h],
-            [-12.0, 6 * h, 12.0, 6 * h],
-            [-6 * h, 2 * h * h, 6 * h, 4 * h * h],
-        ]
-    )
-    me = (m * h / 420.0) * np.array(
-        [
-            [156.0, -22 * h, 54.0, 13 * h],
-            [-22 * h, 4 * h * h, -13 * h, -3 * h * h],
-            [54.0, -13 * h, 156.0, 22 * h],
-            [13 * h, -3 * h * h, 22 * h, 4 * h * h],
-        ]
+    # K_e and M_e (module docstring) in one array, each scaled by its own factor
+    blocks = (
+        np.array(
+            [
+                [
+                    [12.0, -6 * h, -12.0, -6 * h],
+                    [-6 * h, 4 * h * h, 6 * h, 2 * h * h],
+                    [-12.0, 6 * h, 12.0, 6 * h],
+                    [-6 * h, 2 * h * h, 6 * h, 4 * h * h],
+                ],
+                [
+                    [156.0, -22 * h, 54.0, 13 * h],
+                    [-22 * h, 4 * h * h, -13 * h, -3 * h * h],
+                    [54.0, -13 * h, 156.0, 22 * h],
+                    [13 * h, -3 * h * h, 22 * h, 4 * h * h],
+                ],
+            ]
+        )
+        * np.array([ei / h**3, m * h / 420.0])[:, None, None]
     )
     n_dof = 2 * (n_el + 1)
-    k_full = np.zeros((n_dof, n_dof))
-    m_full = np.zeros((n_dof, n_dof))
-    # element e adds its 4 × 4 block at rows/columns 2e … 2e + 3: a strided (n_el, 4, 4) view
-    # of the blocks, filled in two passes (even, then odd elements: blocks that do not overlap)
-    for full, block in ((k_full, ke), (m_full, me)):
-        step = full.strides
-        blocks = np.lib.stride_tricks.as_strided(
-            full, shape=(n_el, 4, 4), strides=(2 * (step[0] + step[1]), step[0], step[1])
-        )
-        blocks[0::2] += block
-        blocks[1::2] += block
+    # element e adds its 4 × 4 blocks at rows/columns 2e … 2e + 3 of K and M: strided views
+    # (2, elements, 4, 4) of the blocks, filled in two passes (even, then odd elements: blocks
+    # that do not overlap), which sums the entries of a shared node in element order
+    both = np.zeros((2, n_dof, n_dof))
+    item = both.itemsize
+    strides = (n_dof * n_dof * item, 4 * (n_dof + 1) * item, n_dof * item, item)
+    for first in (0, 1):
+        count = (n_el - first + 1) // 2
+        offset = 2 * first * (n_dof + 1) * item
+        view = np.ndarray((2, count, 4, 4), buffer=both, offset=offset, strides=strides)
+        view += blocks[:, None]
     fixed = [2 * (node % (n_el + 1)) + dof for node, dof in PLANAR_SUPPORTS[supports]]
     is_free = np.ones(n_dof, bool)
     is_free[fixed] = False
     free = np.flatnonzero(is_free)
+    reduced = both.take(free, axis=1).take(free, axis=2)
     nodes = np.arange(n_el + 1)
+    # np.linspace(0, length, n_el + 1), bitwise: arange times the step, the last one exact
+    coordinates = nodes * h
+    coordinates[-1] = float(length)
     line = BeamLine(
-        coordinates=np.linspace(0.0, float(length), n_el + 1),
+        coordinates=coordinates,
         displacement_dofs=2 * nodes,
         rotation_dofs=2 * nodes + 1,
         rotation_sign=-1,
@@ -170,8 +180,8 @@ def planar_beam(length, flexural_rigidity, mass_per_length, supports, elements) 
         mass_per_length=m,
         supports=supports,
         elements=n_el,
-        stiffness=k_full[np.ix_(free, free)],
-        mass=m_full[np.ix_(free, free)],
+        stiffness=reduced[0],
+        mass=reduced[1],
         free=free,
         line=line,
         midspan_dof=n_el,  # 2 (n_el / 2): the w dof of the middle node
@@ -182,7 +192,8 @@ def planar_beam_modes(beam: PlanarBeam, n_modes: int) -> tuple[np.ndarray, np.nd
     """The lowest ``n_modes`` natural modes of the planar beam, mass-normalised.
 
     Solves ``K φ = ω² M φ`` on the free dofs with LAPACK ``dsygvx`` (dense, only the wanted
-    eigenpairs) on the inverted pencil ``M φ = μ (K - σ M) φ`` (σ = -(2π · 0.1 Hz)²), so that the
+    eigenpairs; up to 32 free dofs ``dsygvd``, all of them, which is cheaper there) on the
+    inverted pencil ``M φ = μ (K - σ M) φ`` (σ = -(2π · 0.1 Hz)²), so that the
     lowest frequencies come out to round-off relative to themselves. Modes below 1 mHz (the
     rigid-body modes of a free beam, which come out as round-off) get ``ω = 0``, the rule of
     :func:`rpvuq.fe.modal.modal_analysis`.
@@ -216,21 +227,31 @@ def planar_beam_modes(beam: PlanarBeam, n_modes: int) -> tuple[np.ndarray, np.nd
     # round-off relative to the largest eigenvalue)
     k, m = int(n_modes), beam.mass
     sigma = -((2.0 * np.pi * _SHIFT_HZ) ** 2)
-    mu, vec, _found, _ifail, info = lapack.dsygvx(
-        m, beam.stiffness - sigma * m, range="I", il=n - k + 1, iu=n, uplo="L"
-    )
+    shifted = beam.stiffness - sigma * m
+    if n <= _ALL_PAIRS_UP_TO:
+        # a small pencil: all eigenpairs by divide and conquer (dsygvd) cost less than the
+        # bisection and inverse iteration of dsygvx for a few of them (6 against 9 µs, n = 8)
+        routine = "dsygvd"
+        mu, vec, info = lapack.dsygvd(m, shifted, uplo="L")
+        mu, vec = mu[n - k :], vec[:, n - k :]
+    else:
+        routine = "dsygvx"
+        mu, vec, _found, _ifail, info = lapack.dsygvx(
+            m, shifted, range="I", il=n - k + 1, iu=n, uplo="L"
+        )
     if info != 0:
         raise ConfigError(
-            f"beam: the eigensolver failed (LAPACK dsygvx info = {info}); the planar beam's "
+            f"beam: the eigensolver failed (LAPACK {routine} info = {info}); the planar beam's "
             "stiffness must be positive semi-definite and its mass positive definite"
         )
     mu, vec = mu[k - 1 :: -1], vec[:, k - 1 :: -1]
     lam = sigma + 1.0 / mu
     vec = vec / np.sqrt(mu)
     omega = np.sqrt(np.where(lam >= (2.0 * np.pi * _RIGID_HZ) ** 2, lam, 0.0))
-    shapes = np.zeros((beam.n_dof, int(n_modes)))
+    shapes = np.zeros((beam.n_dof, k))
     shapes[beam.free] = vec
     w = shapes[0::2]
-    sign = np.sign(w[np.argmax(np.abs(w), axis=0), np.arange(int(n_modes))])
-    shapes *= np.where(sign == 0.0, 1.0, sign)
+    # the sign of each mode's largest w entry (+ for a zero one), as a factor of ±1 (exact)
+    largest = w.take(np.abs(w).argmax(axis=0) * k + np.arange(k))
+    shapes *= np.where(largest < 0.0, -1.0, 1.0)
     return omega, shapes

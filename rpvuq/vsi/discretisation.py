@@ -113,7 +113,7 @@ class BeamDiscretisation:
         # at the first and last node the Hermite deflection row is 1 on the node's w dof and 0
         # elsewhere, so N(end) is the basis row of that dof
         disp = self.line.displacement_dofs
-        return np.array([np.any(self.basis[disp[0]] != 0.0), np.any(self.basis[disp[-1]] != 0.0)])
+        return self.basis.take([disp[0], disp[-1]], axis=0).any(axis=1)
 
     def rows(self, x) -> ContactRows:
         """Shape rows at contact points ``x`` (p,) [m]; see :class:`ContactRows`."""
@@ -133,9 +133,9 @@ class BeamDiscretisation:
     def _combine(self, dofs, coefficients):
         """Σ_k coefficients[:, k] basis[dofs[:, k]]: (p, n) from (p, 4) dofs and coefficients,
         one (p, n) temporary at a time."""
-        out = coefficients[:, :1] * self.basis[dofs[:, 0]]
+        out = coefficients[:, :1] * self.basis.take(dofs[:, 0], axis=0)
         for k in range(1, dofs.shape[1]):
-            out += coefficients[:, k : k + 1] * self.basis[dofs[:, k]]
+            out += coefficients[:, k : k + 1] * self.basis.take(dofs[:, k], axis=0)
         return out
 
     def surface(self, x, coords, velocities, accelerations, speed, acceleration):
@@ -195,21 +195,30 @@ class BeamDiscretisation:
         x = np.asarray(x, float)
         n_v, nt = x.shape
         dofs, n_rows = self.line.deflection_rows(x.ravel())
-        force = np.broadcast_to(np.asarray(force, float), x.shape).reshape(-1, 1)
+        force = np.asarray(force, float)
         # Σ_i N(x_i)ᵀ P_i with the force folded into the line coefficients first: (p, 4) work
-        # before the (p, n) gather instead of after it
-        rows = self._combine(dofs, n_rows * force).reshape(n_v, nt, self.n)
-        return -rows.sum(axis=0).T
+        # before the (n, p) contraction with the gathered basis rows (p, 4, n), written
+        # straight into the (n, p) layout of the result (C-contiguous along time)
+        coefficients = n_rows.reshape(n_v, nt, 4) * force[..., None]
+        if coefficients.shape != (n_v, nt, 4):
+            raise ConfigError(f"force has shape {force.shape}: expected to broadcast to {x.shape}")
+        coefficients = -coefficients.reshape(-1, 4)
+        # (take along axis 0 is several times cheaper than fancy indexing with a 2-D index)
+        gathered = self.basis.take(dofs.ravel(), axis=0).reshape(*dofs.shape, self.n)
+        rows = np.einsum("pk,pkn->np", coefficients, gathered)
+        if n_v == 1:
+            return rows
+        return rows.reshape(self.n, n_v, nt).sum(axis=1)
 
     def static(self, load):
         """Static generalised displacement K⁻¹ f for a load f (n,) or (n, k)."""
         load = np.asarray(load, float)
-        if not np.any(load):
+        if not load.any():
             return np.zeros_like(load)
         if self.is_sparse:
             return spla.spsolve(self.stiffness.tocsc(), load)
         if self.omega is not None:
-            if np.any(self.omega <= 0.0):
+            if self.omega.min() <= 0.0:
                 raise ConfigError(
                     "the beam has rigid-body modes: a static initial state under the vehicles at "
                     "t = 0 does not exist; accepted are supported beams"
@@ -232,6 +241,16 @@ def _check_ratio(damping_ratio):
     if not (0.0 <= zeta < 1.0):
         raise ConfigError(f"damping_ratio = {damping_ratio!r} is not accepted: expected [0, 1)")
     return zeta
+
+
+def _diagonals(*values):
+    """Dense diagonal matrices of equal-length vectors ``values`` (each (m,)): views of one
+    zeroed (k, m, m) array with the diagonals set in one assignment (``np.diag`` k times
+    costs several times more for a few modes)."""
+    m = values[0].size
+    out = np.zeros((len(values), m, m))
+    out.reshape(len(values), m * m)[:, :: m + 1] = values
+    return tuple(out)
 
 
 def modal_discretisation(model, modes: int, damping_ratio: float) -> BeamDiscretisation:
@@ -271,7 +290,7 @@ def modal_discretisation(model, modes: int, damping_ratio: float) -> BeamDiscret
         omega = np.asarray(basis.omega, float)
         zetas = np.asarray(modal_damping(basis, zeta), float)
         shapes = np.asarray(basis.shapes, float)
-    if model.supports != "free" and np.any(rigid):
+    if model.supports != "free" and rigid.any():
         # A supported beam has no rigid-body mode: a mode classed as one is an elastic mode below
         # the rigid-body tolerance of the eigensolver, and integrating it as a free rigid body
         # would give wrong numbers silently.
@@ -281,11 +300,12 @@ def modal_discretisation(model, modes: int, damping_ratio: float) -> BeamDiscret
             "has an elastic mode below the rigid-body tolerance of the modal analysis (1 mHz); "
             "accepted: beams whose first natural frequency is above 1 mHz"
         )
+    mass, damping, stiffness = _diagonals(np.ones(omega.size), 2.0 * zetas * omega, omega**2)
     return BeamDiscretisation(
         method="modal",
-        mass=np.eye(omega.size),
-        damping=np.diag(2.0 * zetas * omega),
-        stiffness=np.diag(omega**2),
+        mass=mass,
+        damping=damping,
+        stiffness=stiffness,
         basis=shapes,
         line=model.line,
         midspan=shapes[model.midspan_dof].copy(),
@@ -422,22 +442,25 @@ def beam_under_moving_loads(disc, x, force, time_step, d0, *, method="newmark"):
     -------
     d, d_dot, d_ddot : ndarray, shape (n, nt)
     """
-    force = np.broadcast_to(np.asarray(force, float), np.shape(x))
-    weights = free_end_crossing_weights(disc, x)
-    load = disc.moving_load(x, force * weights)
+    # no free end (a supported beam): every weight is 1, nothing to weigh or to add back
+    weights = None
+    if disc.free_ends.any():
+        weights = free_end_crossing_weights(disc, x)
+        force = np.broadcast_to(np.asarray(force, float), np.shape(x))
+    load = disc.moving_load(x, force if weights is None else force * weights)
     if isinstance(d0, str) and d0 == "static":
         # the static state under the (true) forces at t = 0: the first load sample when its
         # weights are 1 (no free-end crossing next to it)
         first = (
             load[:, 0]
-            if np.all(weights[:, 0] == 1.0)
+            if weights is None or (weights[:, 0] == 1.0).all()
             else disc.moving_load(x[:, :1], force[:, :1])[:, 0]
         )
         d0 = disc.static(first)
     nt = load.shape[-1]
     if disc.method == "modal":
         hist = integrate_modal(disc.omega, disc.zeta, load, time_step, q0=d0, qd0=np.zeros_like(d0))
-        d, dd, ddd = (np.asarray(h) for h in (hist.q, hist.qd, hist.qdd))
+        d, dd, ddd = hist.q, hist.qd, hist.qdd
     else:
         hist = integrate_direct(
             disc.mass,
@@ -451,8 +474,8 @@ def beam_under_moving_loads(disc, x, force, time_step, d0, *, method="newmark"):
             method=method,
         )
         d, dd, ddd = (np.asarray(h) for h in (hist.u, hist.v, hist.a))
-    cols = np.flatnonzero(np.any(weights != 1.0, axis=0))
-    if cols.size:
+    cols = () if weights is None else np.flatnonzero(np.any(weights != 1.0, axis=0))
+    if len(cols):
         missing = disc.moving_load(x[:, cols], (force * (1.0 - weights))[:, cols])  # (n, k)
         if disc.method == "modal":
             ddd[:, cols] += missing
