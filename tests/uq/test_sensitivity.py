@@ -16,40 +16,16 @@ import pytest
 from rpvuq.config import load_case
 from rpvuq.errors import ConfigError
 from rpvuq.io import read_dataset, write_dataset
-from rpvuq.study import launch, run_case
+from rpvuq.study import run_case
 from rpvuq.uq import source_ranking
-from rpvuq.vsi.toy_bodies import toy_launcher, toy_vehicle
+from tests.toy_launch import TOY_LAUNCH, use_toy_models
 
-_TOYS = {}
-
-BASE = """
-[case]
-kind = "launch"
-name = "toy"
-[rails]
-kind = "sine"
-amplitude = 1e-3
-wavelength = 1.5
-[contact]
-stiffness = 2e7
-[sources]
-launcher_feedback = false
-[solver]
-time_step = 2e-3
-vehicle_modes = 10
-launcher_modes = 6
-coupling = "monolithic"
-"""
+BASE = TOY_LAUNCH
 
 
 @pytest.fixture(autouse=True)
 def toy_models(monkeypatch):
-    def toy(name):
-        if name not in _TOYS:
-            _TOYS[name] = toy_launcher() if name == "launcher" else toy_vehicle()
-        return _TOYS[name]
-
-    monkeypatch.setattr(launch, "load_model", toy)
+    use_toy_models(monkeypatch)
 
 
 def _case(tmp_path, inputs, method='name = "pce"\nsamples = 8\nbootstrap = 50'):
