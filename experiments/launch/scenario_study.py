@@ -12,7 +12,7 @@ experiments/launch/scenario_study.txt.
 from pathlib import Path
 
 from rpvuq.config import load_case
-from rpvuq.study.launch import run_scenario_study
+from rpvuq.study.launch_scenarios import run_scenario_study
 
 HERE = Path(__file__).resolve().parent
 SCENARIOS = ("running_only", "running_and_upstop", "all_wheels", "unilateral")

@@ -87,7 +87,8 @@ time_step, the VSI run's duration [s] and n_steps, modes per body, exit velocity
 contact: ``contact_method`` with ``contact_stiffness`` (springs) or ``contact_mass_ratio``
 (large_mass).
 
-:func:`run_scenario_study` runs one case over several contact scenarios and adds the envelope
+:func:`rpvuq.study.launch_scenarios.run_scenario_study` runs one case over several contact
+scenarios and adds the envelope
 (the maximum over scenarios of the peak |acceleration|, as the source study did); the
 ``sweep`` case kind does the same from a file (:mod:`rpvuq.study.sweep`).
 """
@@ -109,6 +110,7 @@ from rpvuq.excitation.thrust import ThrustProfile
 from rpvuq.models.library import load_model
 from rpvuq.study.keys import case_keys
 from rpvuq.study.launch_clock import launch_clock
+from rpvuq.study.launch_dataset import variable
 from rpvuq.study.launch_setup import (
     FREE_BODY_KEYS,
     VEHICLE_BODY_KEYS,
@@ -134,7 +136,6 @@ __all__ = [
     "launch_rails",
     "prepare_launch",
     "run_launch",
-    "run_scenario_study",
     "shortest_wavelength",
     "solve_launch_problem",
 ]
@@ -144,13 +145,10 @@ __all__ = [
 _TOP_RAIL_HEIGHT = 1.20
 
 
-def check_case(case):
+def require_launch_case(case):
     """Refuse anything but a :class:`~rpvuq.config.LaunchCase`."""
     if not isinstance(case, LaunchCase):
         raise ConfigError(f"case = {type(case).__name__}: expected a LaunchCase (kind 'launch')")
-
-
-_check_case = check_case
 
 
 #: The case keys of the launcher body (None when rigid or without feedback).
@@ -165,7 +163,7 @@ _LAUNCHER_BODY_KEYS = (
 def launch_bodies(case, *, memo=None):
     """The vehicle and launcher :class:`~rpvuq.models.body.BodyModel` (launcher None if rigid;
     ``memo``: a :class:`~rpvuq.study.launch_setup.StageMemo` to take them from)."""
-    _check_case(case)
+    require_launch_case(case)
     memo = memo or StageMemo(case)
     vehicle = memo(
         "vehicle_body",
@@ -261,7 +259,7 @@ class _SineRails:
 
 def launch_rails(case):
     """The rail unevenness object of the case (None for smooth rails)."""
-    _check_case(case)
+    require_launch_case(case)
     spec = case.rails
     if spec.kind == "smooth" or not case.sources.track_unevenness.enabled:
         return None
@@ -360,7 +358,7 @@ def launch_rail_positions(case):
     unchanged). For the bundled models both give top (±0.45, 1.20), bottom (±0.45, 1.05) and side
     (±0.55, 1.125) m.
     """
-    _check_case(case)
+    require_launch_case(case)
     if case.models.launcher != "rigid":
         body = _load(case, "launcher")
         nodes = body.structure.nodes
@@ -430,7 +428,7 @@ def launch_problem_of_case(case, scenario=None, *, bodies=None, memo=None):
     ``contact.scenario``; ``bodies``: the (vehicle, launcher) of :func:`launch_bodies` if built
     already; ``memo``: a :class:`~rpvuq.study.launch_setup.StageMemo` to take the modal models
     from), and its duration [s]."""
-    _check_case(case)
+    require_launch_case(case)
     memo = memo or StageMemo(case)
     vehicle_body, launcher_body = launch_bodies(case, memo=memo) if bodies is None else bodies
     solver = case.solver
@@ -643,7 +641,7 @@ def prepare_launch(case, scenario=None, *, reuse=None) -> LaunchSetup:
         tick = now
         _log.info("%s: set-up stage %s done (%.1f s)", case.name, name, timings[name])
 
-    check_case(case)
+    require_launch_case(case)
     memo = StageMemo(case, reuse)
     names = case.sources.names
     vehicle_body, launcher_body = launch_bodies(case, memo=memo)
@@ -701,83 +699,6 @@ def prepare_launch(case, scenario=None, *, reuse=None) -> LaunchSetup:
     return setup
 
 
-def _var(dims, values, units, long_name):
-    return (dims, np.asarray(values), {"units": units, "long_name": long_name})
-
-
-def run_scenario_study(
-    case, scenarios=("running_only", "running_and_upstop", "all_wheels", "unilateral")
-):
-    """Run a case over contact scenarios; peak accelerations per scenario and their envelope.
-
-    Parameters
-    ----------
-    case : rpvuq.config.LaunchCase
-    scenarios : sequence of (str or sequence of str)
-        Contact scenarios (names or wheel lists).
-
-    Returns
-    -------
-    xarray.Dataset
-        ``peak_acceleration(scenario, source, location)``, ``peak_acceleration_total(scenario,
-        location)``, ``envelope(source, location)`` and ``envelope_total(location)`` (max over
-        scenarios) [m/s²], ``envelope_scenario(source, location)`` (the scenario that gave it),
-        ``peak_wheel_load(scenario)`` [N] and ``max_amplification(scenario)``
-        (largest wheel-load amplification over time and the wheels whose static compression is at
-        least 10 % of the largest), ``iterations(scenario)``.
-    """
-    _check_case(case)
-    names, peaks, totals, loads, amps, iters = [], [], [], [], [], []
-    for sc in scenarios:
-        ds = run_launch(case, scenario=sc)
-        names.append(sc if isinstance(sc, str) else "custom:" + ",".join(sc))
-        peaks.append(ds["peak_acceleration"].values)
-        totals.append(np.abs(ds["combined_acceleration"].values).max(-1))
-        loads.append(float(ds["wheel_load"].max()))
-        static = ds["static_wheel_load"].values
-        main = static >= 0.1 * static.max()  # wheels in compression that carry the weight
-        amps.append(float(np.nanmax(ds["wheel_load_amplification"].values[main])))
-        iters.append(int(ds.attrs["iterations"]))
-        sources, locations = ds["source"].values, ds["location"].values
-    peaks, totals = np.array(peaks), np.array(totals)
-    return xr.Dataset(
-        {
-            "peak_acceleration": _var(
-                ("scenario", "source", "location"), peaks, "m/s^2", "peak |z acceleration|"
-            ),
-            "peak_acceleration_total": _var(
-                ("scenario", "location"), totals, "m/s^2", "peak |z acceleration|, all sources"
-            ),
-            "envelope": _var(
-                ("source", "location"), peaks.max(0), "m/s^2", "max over scenarios of the peak"
-            ),
-            "envelope_total": _var(
-                ("location",), totals.max(0), "m/s^2", "max over scenarios of the total peak"
-            ),
-            "envelope_scenario": _var(
-                ("source", "location"),
-                np.array(names)[peaks.argmax(0)],
-                "1",
-                "contact scenario that gave the envelope",
-            ),
-            "peak_wheel_load": _var(("scenario",), loads, "N", "largest wheel load"),
-            "max_amplification": _var(
-                ("scenario",),
-                amps,
-                "1",
-                "largest dynamic over static wheel load (weight-carrying wheels)",
-            ),
-            "iterations": _var(("scenario",), iters, "1", "coupling iterations (max per window)"),
-        },
-        coords={
-            "scenario": ("scenario", np.array(names), {"long_name": "contact scenario"}),
-            "source": ("source", sources, {"long_name": "source of excitation"}),
-            "location": ("location", locations, {"long_name": "sensor point"}),
-        },
-        attrs={"case_name": case.name, "case_kind": case.kind},
-    )
-
-
 #: Most modes per body ``launch_modes`` reports (as the case's ``solver.*_modes``).
 _MAX_MODES = 500
 
@@ -801,7 +722,7 @@ def launch_modes(case, n_modes: int | None = None) -> xr.Dataset:
         ``frequency_hz(body, mode)`` [Hz] (NaN past a body's last mode) and
         ``target_frequency_hz(body, mode)`` where the model states targets.
     """
-    _check_case(case)
+    require_launch_case(case)
     n = 10 if n_modes is None else n_modes
     if isinstance(n, bool) or not isinstance(n, int) or not 1 <= n <= _MAX_MODES:
         raise ConfigError(f"n_modes = {n_modes!r}: expected an integer in [1, {_MAX_MODES}]")
@@ -828,8 +749,8 @@ def launch_modes(case, n_modes: int | None = None) -> xr.Dataset:
         target[i, : min(n, len(t))] = t[:n]
     return xr.Dataset(
         {
-            "frequency_hz": _var(("body", "mode"), freq, "Hz", "natural frequency"),
-            "target_frequency_hz": _var(
+            "frequency_hz": variable(("body", "mode"), freq, "Hz", "natural frequency"),
+            "target_frequency_hz": variable(
                 ("body", "mode"), target, "Hz", "target frequency of the model (NaN: none)"
             ),
         },

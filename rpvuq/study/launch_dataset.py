@@ -75,12 +75,13 @@ from rpvuq.study.launch_srs import (
     srs_frequencies,
 )
 
-__all__ = ["launch_dataset", "source_spectra", "vsi_histories"]
+__all__ = ["launch_dataset", "source_spectra", "variable", "vsi_histories"]
 
 _RANDOM = ("engine", "rocket_exhaust")
 
 
-def _var(dims, values, units, long_name):
+def variable(dims, values, units, long_name):
+    """``(dims, values, attrs)`` of a Dataset variable with its ``units`` and ``long_name``."""
     return (dims, np.asarray(values), {"units": units, "long_name": long_name})
 
 
@@ -155,37 +156,37 @@ def _vsi_variables(setup, problem, resp):
         return out
 
     data = {
-        "wheel_load": _var(("wheel", "time"), load, "N", "wheel load (compressive positive)"),
-        "wheel_load_rigid": _var(
+        "wheel_load": variable(("wheel", "time"), load, "N", "wheel load (compressive positive)"),
+        "wheel_load_rigid": variable(
             ("wheel", "time"),
             _wheel_rows(setup, resp.wheel_load_rigid, 0.0),
             "N",
             "wheel load on rigid uneven rails (compressive positive)",
         ),
-        "static_wheel_load": _var(("wheel",), static, "N", "static wheel load under gravity"),
-        "wheel_load_amplification": _var(
+        "static_wheel_load": variable(("wheel",), static, "N", "static wheel load under gravity"),
+        "wheel_load_amplification": variable(
             ("wheel", "time"), amplification, "1", "dynamic over static wheel load"
         ),
-        "contact_active": _var(("wheel", "time"), contact, "1", "wheel in contact (1/0)"),
-        "carrying": _var(
+        "contact_active": variable(("wheel", "time"), contact, "1", "wheel in contact (1/0)"),
+        "carrying": variable(
             ("wheel",), carrying.astype(np.int8), "1", "wheel of the contact scenario (1/0)"
         ),
-        "wheel_position": _var(("wheel", "time"), position, "m", "wheel position on its rail"),
-        "rail_acceleration": _var(
+        "wheel_position": variable(("wheel", "time"), position, "m", "wheel position on its rail"),
+        "rail_acceleration": variable(
             ("wheel", "time"),
             _wheel_rows(setup, resp.rail_acceleration, np.nan, before=0.0),
             "m/s^2",
             "rail unevenness acceleration at the wheel, a R' + v^2 R''",
         ),
-        "feedback_acceleration": _var(
+        "feedback_acceleration": variable(
             ("wheel", "time"),
             _wheel_rows(setup, resp.feedback_acceleration, np.nan, before=0.0),
             "m/s^2",
             "launcher feedback acceleration at the wheel, Y_tt + 2 v Y_xt + v^2 Y_xx + a Y_x",
         ),
-        "x": _var(("time",), s_clock, "m", "position of the vehicle reference point"),
-        "v": _var(("time",), motion(problem.v, 0.0), "m/s", "vehicle velocity"),
-        "a": _var(("time",), motion(problem.a, 0.0), "m/s^2", "vehicle acceleration"),
+        "x": variable(("time",), s_clock, "m", "position of the vehicle reference point"),
+        "v": variable(("time",), motion(problem.v, 0.0), "m/s", "vehicle velocity"),
+        "a": variable(("time",), motion(problem.a, 0.0), "m/s^2", "vehicle acceleration"),
     }
     coords, attrs = {}, {}
     history = resp.history
@@ -197,13 +198,13 @@ def _vsi_variables(setup, problem, resp):
             np.arange(1, iterations + 1),
             {"units": "1", "long_name": "coupling iteration"},
         )
-        data["coupling_residual"] = _var(
+        data["coupling_residual"] = variable(
             ("iteration",),
             history.residual,
             "1",
             "relative change of the wheel-load histories (max over windows)",
         )
-        data["relaxation"] = _var(
+        data["relaxation"] = variable(
             ("iteration",), history.relaxation, "1", "relaxation factor (NaN: quasi-Newton/none)"
         )
     sc = veh.scenario
@@ -294,13 +295,13 @@ def _srs_variables(case, clock, stacked, combined, known):
     f = _srs_frequencies(case, clock)
     per_source, whole = _with_known(stacked, combined, known, lambda x: _srs_rows(case, clock, x))
     data = {
-        "srs": _var(
+        "srs": variable(
             ("source", "location", "frequency"),
             per_source,
             "m/s^2",
             f"shock response spectrum (maximax, Q = {a.srs_q:g})",
         ),
-        "combined_srs": _var(
+        "combined_srs": variable(
             ("location", "frequency"),
             whole,
             "m/s^2",
@@ -311,16 +312,16 @@ def _srs_variables(case, clock, stacked, combined, known):
         f_q, a_q = load_qualification_srs(a.qualification_srs)
         qual = interpolate_log(f_q, a_q, f)
         margin = qualification_margin_db(whole, qual)
-        data["qualification_srs"] = _var(
+        data["qualification_srs"] = variable(
             ("frequency",), qual, "m/s^2", "qualification SRS (NaN outside its table)"
         )
-        data["srs_margin_db"] = _var(
+        data["srs_margin_db"] = variable(
             ("location", "frequency"),
             margin,
             "dB",
             "20 log10(qualification / combined SRS): > 0 where the qualification covers it",
         )
-        data["srs_min_margin_db"] = _var(
+        data["srs_min_margin_db"] = variable(
             ("location",),
             np.nanmin(margin, axis=-1),
             "dB",
@@ -347,13 +348,13 @@ def _maximax_variables(case, clock, stacked, combined, known):
     psd = np.concatenate([per_source, whole[None]])
     unit = "(m/s^2)^2/Hz"
     data = {
-        "maximax_psd": _var(
+        "maximax_psd": variable(
             ("source", "location", "psd_frequency"),
             psd[:-1],
             unit,
             "maximax PSD of z acceleration (sliding Hann windows: attrs psd_*)",
         ),
-        "combined_maximax_psd": _var(
+        "combined_maximax_psd": variable(
             ("location", "psd_frequency"),
             psd[-1],
             unit,
@@ -364,16 +365,16 @@ def _maximax_variables(case, clock, stacked, combined, known):
         f_q, g_q = load_qualification_psd(a.qualification_psd)
         qual = interpolate_log(f_q, g_q, f)
         margin = psd_margin_db(psd[-1], qual)
-        data["qualification_psd"] = _var(
+        data["qualification_psd"] = variable(
             ("psd_frequency",), qual, unit, "qualification PSD (NaN outside its table)"
         )
-        data["psd_margin_db"] = _var(
+        data["psd_margin_db"] = variable(
             ("location", "psd_frequency"),
             margin,
             "dB",
             "10 log10(qualification / combined maximax PSD): > 0 where the qualification covers it",
         )
-        data["psd_min_margin_db"] = _var(
+        data["psd_min_margin_db"] = variable(
             ("location",),
             np.nanmin(margin, axis=-1),
             "dB",
@@ -433,34 +434,34 @@ def launch_dataset(setup, problem, response, histories, levels, spectra=None) ->
         "source": ("source", np.array(sources), {"long_name": "source of excitation"}),
     }
     data = {
-        "acceleration": _var(
+        "acceleration": variable(
             ("source", "location", "time"), stacked, "m/s^2", "z acceleration at the sensor point"
         ),
-        "combined_acceleration": _var(
+        "combined_acceleration": variable(
             ("location", "time"), combined, "m/s^2", "z acceleration, sum of the sources"
         ),
-        "peak_acceleration": _var(
+        "peak_acceleration": variable(
             ("source", "location"),
             peak,
             "m/s^2",
             "peak |z acceleration| (expected peak for random sources)",
         ),
-        "peak_kind": _var(
+        "peak_kind": variable(
             ("source",),
             np.array(["expected" if s in _RANDOM else "absolute" for s in sources]),
             "1",
             "expected (spectral) or absolute peak",
         ),
-        "rms_acceleration": _var(
+        "rms_acceleration": variable(
             ("source", "location"),
             rms,
             "m/s^2",
             "RMS z acceleration (spectral for random sources, over the clock otherwise)",
         ),
-        "combined_rms_acceleration": _var(
+        "combined_rms_acceleration": variable(
             ("location",), _rms(combined), "m/s^2", "RMS of the combined history over the clock"
         ),
-        "combined_peak_acceleration": _var(
+        "combined_peak_acceleration": variable(
             ("location",), np.abs(combined).max(-1), "m/s^2", "peak |combined z acceleration|"
         ),
     }

@@ -12,7 +12,7 @@ from rpvuq.config import parse_case
 from rpvuq.errors import ConfigError, ConvergenceError
 from rpvuq.io import read_dataset, write_dataset
 from rpvuq.models.body import SENSORS
-from rpvuq.study import check_case, launch
+from rpvuq.study import check_case, launch, launch_scenarios
 from rpvuq.vsi import launch_coupling as lc
 from rpvuq.vsi.toy_bodies import toy_launcher, toy_vehicle
 
@@ -137,7 +137,7 @@ def test_non_convergence_reaches_the_caller():
 
 
 def test_scenario_study_envelope_is_the_maximum():
-    study = launch.run_scenario_study(
+    study = launch_scenarios.run_scenario_study(
         _case(),
         scenarios=(
             "running_only",

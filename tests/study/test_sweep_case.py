@@ -1,8 +1,8 @@
 """The ``sweep`` case kind: a base case over a grid of key values, with envelopes.
 
-References: the envelope over contact scenarios equals the one
-:func:`rpvuq.study.launch.run_scenario_study` computes on its own (a second method, bit for
-bit); :func:`rpvuq.study.sweep.envelope` equals numpy's maximum over the axis on random
+References: the envelope over contact scenarios equals the one that
+:func:`rpvuq.study.launch_scenarios.run_scenario_study` computes on its own (a second method,
+bit for bit); :func:`rpvuq.study.sweep.envelope` equals numpy's maximum over the axis on random
 arrays with NaN holes (hypothesis); the sweep case runs from the command line.
 """
 
@@ -18,7 +18,7 @@ from hypothesis.extra.numpy import arrays
 from rpvuq.cli import EXIT_BAD_INPUT, EXIT_OK, main
 from rpvuq.config import MAX_SWEEP_RUNS, SweepCase, load_case
 from rpvuq.errors import ConfigError
-from rpvuq.study import launch, run_case
+from rpvuq.study import launch_scenarios, run_case
 from rpvuq.study.sweep import envelope
 from tests.toy_launch import TOY_LAUNCH, use_toy_models
 
@@ -53,7 +53,7 @@ def test_scenario_envelope_equals_the_scenario_study(tmp_path, toy_models):
     case = load_case(sweep_file)
     assert isinstance(case, SweepCase) and case.runs == 2
     ds = run_case(case)
-    study = launch.run_scenario_study(case.base, scenarios=("running_only", "all_wheels"))
+    study = launch_scenarios.run_scenario_study(case.base, scenarios=("running_only", "all_wheels"))
     np.testing.assert_array_equal(
         ds["peak_acceleration_envelope"].transpose("source", "location").values,
         study["envelope"].transpose("source", "location").values,
