@@ -19,7 +19,7 @@ from rpvuq.io import read_dataset
 from rpvuq.study import launch, run_case
 from rpvuq.study.launch import launch_rails, prepare_launch
 
-from .toys import toy_model
+from .toys import MAINTENANCE_BASE, toy_model
 
 pytestmark = pytest.mark.filterwarnings("ignore:free_basis reaches:UserWarning")
 
@@ -29,24 +29,7 @@ def toy_models(monkeypatch):
     monkeypatch.setattr(launch, "load_model", toy_model)
 
 
-BASE = """
-[case]
-kind = "launch"
-name = "toy"
-[rails]
-kind = "measured"
-file = "rails.csv"
-[contact]
-stiffness = 2e7
-[sources]
-launcher_feedback = false
-[solver]
-time_step = 5e-4
-vehicle_modes = 10
-coupling = "monolithic"
-[analysis]
-band_hz = 100.0
-"""
+BASE = MAINTENANCE_BASE
 
 
 def _rails(path, defect_at=5.5):

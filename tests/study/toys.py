@@ -56,3 +56,25 @@ def toy_model(name):
         makers = {"launcher": toy_launcher, "free_rpv": toy_free_rpv}
         _BODIES[name] = makers.get(name, toy_vehicle_with_surface)()
     return _BODIES[name]
+
+
+#: The base launch of the maintenance tests: the toy bodies on measured-format rails read from
+#: ``rails.csv`` beside the case (each test writes its own), rigid launcher, 0-100 Hz.
+MAINTENANCE_BASE = """
+[case]
+kind = "launch"
+name = "toy"
+[rails]
+kind = "measured"
+file = "rails.csv"
+[contact]
+stiffness = 2e7
+[sources]
+launcher_feedback = false
+[solver]
+time_step = 5e-4
+vehicle_modes = 10
+coupling = "monolithic"
+[analysis]
+band_hz = 100.0
+"""

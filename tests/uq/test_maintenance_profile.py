@@ -18,28 +18,11 @@ from rpvuq.excitation.rail_profiles import load_rail_set
 from rpvuq.excitation.rail_segments import SegmentedRails
 from rpvuq.study import launch, run_case
 from rpvuq.study.launch import launch_rails, prepare_launch
-from tests.study.toys import toy_model
+from tests.study.toys import MAINTENANCE_BASE, toy_model
 
 pytestmark = pytest.mark.filterwarnings("ignore:free_basis reaches:UserWarning")
 
-BASE = """
-[case]
-kind = "launch"
-name = "toy"
-[rails]
-kind = "measured"
-file = "rails.csv"
-[contact]
-stiffness = 2e7
-[sources]
-launcher_feedback = false
-[solver]
-time_step = 5e-4
-vehicle_modes = 10
-coupling = "monolithic"
-[analysis]
-band_hz = 100.0
-"""
+BASE = MAINTENANCE_BASE
 
 
 class Sine:
