@@ -172,7 +172,9 @@ def _peak_tables(peak, title: str, which=None) -> list[str]:
 def _summary_lines(ds) -> list[str]:
     """The summary lines of a result: :func:`_peak_lines` of a run, or of each run of a sweep
     (its dimensions carry a ``case_key``) followed by the sweep's envelopes."""
-    swept = [d for d in ds.dims if d in ds.coords and "case_key" in ds[d].attrs]
+    from rpvuq.study.sweep import swept_dims
+
+    swept = swept_dims(ds)
     if not swept:
         return _peak_lines(ds)
     runs = ds.drop_vars([name for name in ds.data_vars if "_envelope" in name])

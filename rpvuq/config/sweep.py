@@ -32,7 +32,7 @@ from rpvuq.config.rules import Deferred, Text, bad_type, read_table, required_ta
 from rpvuq.errors import ConfigError
 from rpvuq.errors import show_value as _show
 
-__all__ = ["MAX_SWEEP_RUNS", "SweepCase"]
+__all__ = ["MAX_SWEEP_RUNS", "SweepCase", "sweep_dimension"]
 
 #: The most runs a sweep case may ask for (the product of its value counts).
 MAX_SWEEP_RUNS = 256
@@ -44,7 +44,10 @@ _KEY = Text(
 )
 
 
-def _dimension(key: str) -> str:
+def sweep_dimension(key: str) -> str:
+    """The dimension a swept key becomes: its last dotted part, without an array index."""
+    if not isinstance(key, str) or not key:
+        raise bad_type("key", key, "a dotted case key such as 'motion.exit_velocity'")
     return key.rsplit(".", 1)[-1].split("[", 1)[0]
 
 
@@ -71,7 +74,7 @@ def _read_values(data: Mapping, base) -> dict[str, tuple]:
                     f"{path}[{index}] = {_show(value)}: the base case refuses it: {exc}"
                 ) from None
         values[key] = tuple(labels)
-    dims = [_dimension(k) for k in values]
+    dims = [sweep_dimension(k) for k in values]
     if len(set(dims)) != len(dims):
         raise ConfigError(
             f"values: the keys {list(values)} give the dimensions {dims}; two coincide"

@@ -20,15 +20,11 @@ from rpvuq.report.figures import embed, new_figure
 from rpvuq.report.markup import element, join, number, table
 from rpvuq.report.page import Section
 from rpvuq.report.values import display, labels
+from rpvuq.study.sweep import swept_dims
 
-__all__ = ["is_sweep", "sweep_sections", "swept_dims"]
+__all__ = ["is_sweep", "sweep_sections"]
 
 _PEAK = "peak_acceleration"
-
-
-def swept_dims(ds: xr.Dataset) -> list[str]:
-    """The dimensions of ``ds`` that a sweep made (their coordinate has a ``case_key``)."""
-    return [d for d in ds.dims if d in ds.coords and "case_key" in ds[d].attrs]
 
 
 def is_sweep(ds: xr.Dataset) -> bool:

@@ -23,6 +23,7 @@ import numpy as np
 import xarray as xr
 
 from rpvuq.checks import bad_type
+from rpvuq.config.sweep import sweep_dimension
 from rpvuq.errors import ConfigError
 from rpvuq.study.registry import (
     case_modes,
@@ -32,7 +33,7 @@ from rpvuq.study.registry import (
     run_case,
 )
 
-__all__ = ["ENVELOPE_VARIABLES", "envelope", "sweep", "sweep_dimension"]
+__all__ = ["ENVELOPE_VARIABLES", "envelope", "sweep", "sweep_dimension", "swept_dims"]
 
 #: Progress of a sweep (the command line shows it on a terminal).
 _log = logging.getLogger(__name__)
@@ -50,11 +51,9 @@ ENVELOPE_VARIABLES = (
 )
 
 
-def sweep_dimension(key: str) -> str:
-    """The dimension a swept key becomes: its last dotted part, without an array index."""
-    if not isinstance(key, str) or not key:
-        raise bad_type("key", key, "a dotted case key such as 'motion.exit_velocity'")
-    return key.rsplit(".", 1)[-1].split("[", 1)[0]
+def swept_dims(ds: xr.Dataset) -> list[str]:
+    """The dimensions of ``ds`` that a sweep made (their coordinate has a ``case_key``)."""
+    return [d for d in ds.dims if d in ds.coords and "case_key" in ds[d].attrs]
 
 
 def _label(value):
