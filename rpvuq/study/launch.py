@@ -323,6 +323,21 @@ def _check_coverage(rails, path):
         raise ConfigError(f"rails.file = '{path}': has no profile for the rails {missing}")
 
 
+def _case_clock(case, motion, profile, vsi_duration):
+    """The launch clock of the case (:func:`rpvuq.study.launch_clock.launch_clock`), its
+    length checked against ``analysis.psd_window``."""
+    clock = launch_clock(
+        case.solver.time_step,
+        case.analysis.band_hz,
+        profile,
+        vsi_duration,
+        thrust_driven=isinstance(motion, ThrustProfile),
+        after=case.sources.release.after,
+    )
+    check_psd_window(case.analysis, clock)
+    return clock
+
+
 def check_launch(case) -> None:
     """Every check of a launch case that needs the models and data files but no launch solve
     (what ``rpvuq check`` runs): the model files load, the run fits the launcher with the
@@ -336,15 +351,7 @@ def check_launch(case) -> None:
     else:
         launch_rails(case)
     profile = _thrust_profile(case, motion, vehicle, run_length, start)
-    clock = launch_clock(
-        case.solver.time_step,
-        case.analysis.band_hz,
-        profile,
-        vsi_duration,
-        thrust_driven=isinstance(motion, ThrustProfile),
-        after=case.sources.release.after,
-    )
-    check_psd_window(case.analysis, clock)
+    _case_clock(case, motion, profile, vsi_duration)
 
 
 def launch_rail_positions(case):
@@ -656,15 +663,7 @@ def prepare_launch(case, scenario=None, *, reuse=None) -> LaunchSetup:
     profile = _thrust_profile(case, motion, vehicle_body, run_length, start)
     stage("thrust_profile")
     thrust_driven = isinstance(motion, ThrustProfile)
-    clock = launch_clock(
-        case.solver.time_step,
-        case.analysis.band_hz,
-        profile,
-        vsi_duration,
-        thrust_driven=thrust_driven,
-        after=case.sources.release.after,
-    )
-    check_psd_window(case.analysis, clock)
+    clock = _case_clock(case, motion, profile, vsi_duration)
     t_contact = clock.brake_contact
     if thrust_driven:
         v_c, a_c = float(motion.velocity(t_contact)), float(motion.acceleration(t_contact))
