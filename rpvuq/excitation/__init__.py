@@ -21,98 +21,39 @@ The stationary random sources are used as submodules, since they build on the sp
 :mod:`rpvuq.excitation.exhaust` (acoustic power η·½FVₑ, surface pressure PSD, random response).
 """
 
-from rpvuq.excitation.psd_models import (
-    FRAPSD,
-    GermanPSD,
-    PowerLawPSD,
-    PSDModel,
-    TablePSD,
-    fra_psd,
-    german_psd,
-    iso8608_psd,
-)
-from rpvuq.excitation.rail_profiles import (
-    CosineDefect,
-    GaussianDefect,
-    HermiteGridProfile,
-    JointDefect,
-    RailSet,
-    ShapedProfile,
-    SmoothStepEnvelope,
-    SplineProfile,
-    TrigSeriesProfile,
-    load_rail_set,
-    read_rail_csv,
-    support_motion_of_wheels,
-    wheel_support_motion,
-    write_rail_csv,
-)
-from rpvuq.excitation.release import (
-    BrakeContact,
-    BrakeHistory,
-    KelvinVoigtBrake,
-    ReleaseBodies,
-    ReleaseOptions,
-    ReleaseProjection,
-    ReleaseRecord,
-    ReleaseResponse,
-    brake_response,
-    project_state,
-    simulate_release,
-)
-from rpvuq.excitation.thrust import (
-    ShearPin,
-    ThrustCurve,
-    ThrustProfile,
-    load_thrust_curve,
-    pin_break_time,
-    thrust_scale_for_exit,
-)
-from rpvuq.excitation.transient import (
-    TransientResponse,
-    band_limit,
-    free_along_x,
-    free_along_x_modes,
-    initial_transient,
-    rocket_vector,
-)
-from rpvuq.excitation.unevenness import (
-    ExponentialCoherence,
-    FitResult,
-    KarhunenLoeve,
-    SpectralGrid,
-    estimate_psd,
-    fit_psd,
-    generate_rail_set,
-    karhunen_loeve,
-    multi_rail_field,
-    spectral_field,
-    spectral_grid,
-)
+from rpvuq.lazy import lazy_exports
 
 # fmt: off
-__all__ = [  # noqa: RUF022 (grouped by topic, sorted within a group)
-    # PSD models
-    "FRAPSD", "GermanPSD", "PSDModel", "PowerLawPSD", "TablePSD",
-    "fra_psd", "german_psd", "iso8608_psd",
-    # rail profiles and wheel support motion
-    "CosineDefect", "GaussianDefect", "HermiteGridProfile", "JointDefect", "RailSet",
-    "ShapedProfile", "SmoothStepEnvelope", "SplineProfile", "TrigSeriesProfile",
-    "load_rail_set", "read_rail_csv", "support_motion_of_wheels", "wheel_support_motion",
-    "write_rail_csv",
-    # random rail fields: spectral representation, six rails, Karhunen–Loève, estimation
-    "ExponentialCoherence", "FitResult", "KarhunenLoeve", "SpectralGrid",
-    "estimate_psd", "fit_psd", "generate_rail_set", "karhunen_loeve", "multi_rail_field",
-    "spectral_field", "spectral_grid",
-    # thrust curve, shear pin, thrust-driven motion, thrust scale
-    "ShearPin", "ThrustCurve", "ThrustProfile",
-    "load_thrust_curve", "pin_break_time", "thrust_scale_for_exit",
-    # initial transient
-    "TransientResponse",
-    "band_limit", "free_along_x", "free_along_x_modes", "initial_transient", "rocket_vector",
-    # brake and release
-    "BrakeContact", "BrakeHistory", "KelvinVoigtBrake", "ReleaseBodies", "ReleaseOptions",
-    "ReleaseProjection", "ReleaseRecord", "ReleaseResponse",
-    "brake_response", "project_state", "simulate_release",
-]
+_EXPORTS = {
+    "psd_models": (
+        "FRAPSD", "GermanPSD", "PowerLawPSD", "PSDModel", "TablePSD", "fra_psd", "german_psd",
+        "iso8608_psd",
+    ),
+    "rail_profiles": (
+        "CosineDefect", "GaussianDefect", "HermiteGridProfile", "JointDefect", "RailSet",
+        "ShapedProfile", "SmoothStepEnvelope", "SplineProfile", "TrigSeriesProfile",
+        "load_rail_set", "read_rail_csv", "support_motion_of_wheels", "wheel_support_motion",
+        "write_rail_csv",
+    ),
+    "release": (
+        "BrakeContact", "BrakeHistory", "KelvinVoigtBrake", "ReleaseBodies", "ReleaseOptions",
+        "ReleaseProjection", "ReleaseRecord", "ReleaseResponse", "brake_response", "project_state",
+        "simulate_release",
+    ),
+    "thrust": (
+        "ShearPin", "ThrustCurve", "ThrustProfile", "load_thrust_curve", "pin_break_time",
+        "thrust_scale_for_exit",
+    ),
+    "transient": (
+        "TransientResponse", "band_limit", "free_along_x", "free_along_x_modes",
+        "initial_transient", "rocket_vector",
+    ),
+    "unevenness": (
+        "ExponentialCoherence", "FitResult", "KarhunenLoeve", "SpectralGrid", "estimate_psd",
+        "fit_psd", "generate_rail_set", "karhunen_loeve", "multi_rail_field", "spectral_field",
+        "spectral_grid",
+    ),
+}
 # fmt: on
+
+__getattr__, __dir__, __all__ = lazy_exports(__name__, _EXPORTS)

@@ -13,7 +13,6 @@ given exit velocity is found by :func:`~rpvuq.excitation.thrust_scale.thrust_sca
 (:meth:`ThrustProfile.for_exit` builds the profile with it).
 """
 
-import itertools
 import math
 from dataclasses import dataclass, field
 
@@ -100,10 +99,9 @@ class ThrustProfile:
     max_step: float = 2e-4
     run_length: float | None = None
     break_time: float = field(init=False)
-    grid_time: np.ndarray = field(init=False, repr=False)
-    grid_position: np.ndarray = field(init=False, repr=False)
-    grid_velocity: np.ndarray = field(init=False, repr=False)
-    grid_acceleration: np.ndarray = field(init=False, repr=False)
+    # (t, x, v, a) on the grid to t_end, integrated when first asked for (a search for the
+    # thrust scale asks each probe for its speed at the run's end only: integrated that far)
+    _solution: tuple | None = field(default=None, init=False, repr=False)
 
     def __post_init__(self):
         if not isinstance(self.thrust, ThrustCurve):
@@ -133,15 +131,6 @@ class ThrustProfile:
                 f"{self.pin_strength + self.static_friction * self.mass * G:g} N"
             )
         set_(self, "break_time", float(t_b))
-        t, x, v, a = self._integrate(math.inf)
-        for name, arr in (
-            ("grid_time", t),
-            ("grid_position", x),
-            ("grid_velocity", v),
-            ("grid_acceleration", a),
-        ):
-            arr.setflags(write=False)
-            set_(self, name, arr)
 
     # --- construction -----------------------------------------------------------------------
     @classmethod
@@ -196,16 +185,45 @@ class ThrustProfile:
         """The shear pin (strength and static friction) that holds the vehicle until t_b."""
         return ShearPin(self.pin_strength, self.static_friction)
 
+    @property
+    def grid_time(self) -> np.ndarray:
+        """Times of the integration grid from ``t_b`` to ``t_end`` [s]."""
+        return self._grid_solution()[0]
+
+    @property
+    def grid_position(self) -> np.ndarray:
+        """Position of the thrust point on the grid [m]."""
+        return self._grid_solution()[1]
+
+    @property
+    def grid_velocity(self) -> np.ndarray:
+        """Velocity on the grid [m/s]."""
+        return self._grid_solution()[2]
+
+    @property
+    def grid_acceleration(self) -> np.ndarray:
+        """Acceleration on the grid [m/s²] (at ``t_b``: the value just after the break)."""
+        return self._grid_solution()[3]
+
+    def _grid_solution(self):
+        if self._solution is None:
+            solution = self._integrate(math.inf)
+            for arr in solution:
+                arr.setflags(write=False)
+            object.__setattr__(self, "_solution", solution)
+        return self._solution
+
     # --- integration ------------------------------------------------------------------------
     def _grid(self):
         t_b, t_e = self.break_time, self.t_end
         knots = self.thrust.time[(self.thrust.time > t_b) & (self.thrust.time < t_e)]
         edges = np.concatenate([[t_b], knots, [t_e]])
-        pieces = [edges[:1]]
-        for a, b in itertools.pairwise(edges):
-            n = max(1, math.ceil((b - a) / self.max_step - 1e-9))
-            pieces.append(a + (b - a) * np.arange(1, n + 1) / n)
-        return np.concatenate(pieces)
+        a, b = edges[:-1], edges[1:]
+        n = np.maximum(1, np.ceil((b - a) / self.max_step - 1e-9)).astype(np.int64)
+        # step j of piece p at a_p + (b_p - a_p) * j / n_p, j = 1 … n_p (the last at b_p)
+        piece = np.repeat(np.arange(n.size), n)
+        j = np.arange(1, piece.size + 1) - np.repeat(np.cumsum(n) - n, n)
+        return np.concatenate([edges[:1], a[piece] + (b - a)[piece] * j / n[piece]])
 
     def _integrate(self, stop_x):
         """RK4 on the grid; stops after the first step reaching ``x0 + stop_x``.
@@ -265,8 +283,11 @@ class ThrustProfile:
 
     def speed_after(self, run_length) -> float:
         """Velocity [m/s] when the thrust point reaches ``x0 + run_length`` [m] (integrated only
-        up to there; :class:`ConfigError` if it is not reached before ``t_end``)."""
-        t, x, v, a = self._integrate(run_length)
+        up to there unless the whole grid is known; :class:`ConfigError` if it is not reached
+        before ``t_end``). The integration stopped at the run's end is the start of the whole
+        one (the same steps), so either gives the same value."""
+        known = self._solution
+        t, x, v, a = self._integrate(run_length) if known is None else known
         target = self.x0 + run_length
         if x[-1] < target:
             raise ConfigError(

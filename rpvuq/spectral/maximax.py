@@ -33,7 +33,6 @@ quoted with its window and number of averages.
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.signal import get_window
 
 from rpvuq.errors import ConfigError
 
@@ -203,6 +202,8 @@ def maximax_psd(
     starts = sliding_windows(n_time, n_window, overlap)
     seg_starts = sliding_windows(n_window, n_seg, segment_overlap)
     index = (starts[:, None, None] + seg_starts[None, :, None]) + np.arange(n_seg)
+    from scipy.signal import get_window  # scipy.signal costs ~0.5 s to import: only here
+
     w = get_window(taper, n_seg, fftbins=True)
     spectrum = np.fft.rfft(x[..., index] * w, axis=-1)  # (..., n_windows, n_avg, n_f)
     density = np.abs(spectrum) ** 2 * (2.0 * dt / np.sum(w**2))

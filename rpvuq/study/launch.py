@@ -98,9 +98,9 @@ import functools
 import logging
 import math
 import time
+from typing import TYPE_CHECKING
 
 import numpy as np
-import xarray as xr
 
 from rpvuq.config import LaunchCase
 from rpvuq.constants import LAUNCHER_LENGTH, RAILS, SENSORS
@@ -110,19 +110,17 @@ from rpvuq.excitation.thrust import ThrustProfile
 from rpvuq.models.library import load_model
 from rpvuq.study.keys import case_keys
 from rpvuq.study.launch_clock import launch_clock
-from rpvuq.study.launch_dataset import variable
-from rpvuq.study.launch_setup import (
-    FREE_BODY_KEYS,
-    VEHICLE_BODY_KEYS,
-    VSI_SOURCES,
-    LaunchSetup,
-    StageMemo,
-    prepare_sources,
-)
 from rpvuq.study.launch_srs import check_psd_window
 from rpvuq.study.registry import register_study
+from rpvuq.study.stage_memo import FREE_BODY_KEYS, VEHICLE_BODY_KEYS, VSI_SOURCES, StageMemo
 from rpvuq.vsi import launch_coupling as lc
 from rpvuq.vsi.scenarios import upstop_law
+
+if TYPE_CHECKING:  # the run layer (xarray, the sources' kernels) is imported where a launch
+    # is run or its modes reported, not when a case is checked (``rpvuq check``: under 1 s)
+    import xarray as xr
+
+    from rpvuq.study.launch_setup import LaunchSetup
 
 #: Progress of long set-ups (the command line shows it on a terminal).
 _log = logging.getLogger(__name__)
@@ -575,7 +573,7 @@ def solve_launch_problem(case, problem):
         )
 
 
-def run_launch(case, *, scenario=None) -> xr.Dataset:
+def run_launch(case, *, scenario=None) -> "xr.Dataset":
     """Solve a ``launch`` case and return its labelled results (see the module docstring).
 
     Parameters
@@ -623,7 +621,7 @@ def _vsi_run(setup, rails, level):
     return problem, solve_launch_problem(case, problem)
 
 
-def prepare_launch(case, scenario=None, *, reuse=None) -> LaunchSetup:
+def prepare_launch(case, scenario=None, *, reuse=None) -> "LaunchSetup":
     """Build a :class:`~rpvuq.study.launch_setup.LaunchSetup` for a launch case: bodies, the VSI
     problem, motion, thrust profile and clock, and the other sources
     (:func:`~rpvuq.study.launch_setup.prepare_sources`); ``scenario`` overrides the case's.
@@ -647,6 +645,8 @@ def prepare_launch(case, scenario=None, *, reuse=None) -> LaunchSetup:
         timings[name] = now - tick
         tick = now
         _log.info("%s: set-up stage %s done (%.1f s)", case.name, name, timings[name])
+
+    from rpvuq.study.launch_setup import LaunchSetup, prepare_sources
 
     require_launch_case(case)
     memo = StageMemo(case, reuse)
@@ -702,7 +702,7 @@ def prepare_launch(case, scenario=None, *, reuse=None) -> LaunchSetup:
 _MAX_MODES = 500
 
 
-def launch_modes(case, n_modes: int | None = None) -> xr.Dataset:
+def launch_modes(case, n_modes: int | None = None) -> "xr.Dataset":
     """Natural frequencies of the case's bodies: the vehicle on its contacts (scenario of the
     case: on the contact springs, or, with ``contact.method = "large_mass"``, the modes of the
     large-mass basis other than those the large masses add, i.e. the vehicle held at the
@@ -721,6 +721,10 @@ def launch_modes(case, n_modes: int | None = None) -> xr.Dataset:
         ``frequency_hz(body, mode)`` [Hz] (NaN past a body's last mode) and
         ``target_frequency_hz(body, mode)`` where the model states targets.
     """
+    import xarray as xr
+
+    from rpvuq.study.launch_dataset import variable
+
     require_launch_case(case)
     n = 10 if n_modes is None else n_modes
     if isinstance(n, bool) or not isinstance(n, int) or not 1 <= n <= _MAX_MODES:

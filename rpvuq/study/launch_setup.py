@@ -24,18 +24,16 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from rpvuq.config import case_to_dict
 from rpvuq.errors import ConfigError
 from rpvuq.excitation.transient import free_along_x, free_along_x_modes
 from rpvuq.fe.assembly import assemble
 from rpvuq.study import launch_sources as src
 from rpvuq.study.keys import case_keys
 from rpvuq.study.launch_dataset import launch_dataset, source_spectra, vsi_histories
+from rpvuq.study.stage_memo import FREE_BODY_KEYS, VEHICLE_BODY_KEYS, VSI_SOURCES, StageMemo
 
 __all__ = ["VSI_SOURCES", "LaunchSetup", "StageMemo", "modes_reaching", "prepare_sources"]
 
-#: The sources the VSI run gives.
-VSI_SOURCES = ("track_unevenness", "launcher_feedback")
 _SOURCE_KEYS = {
     "band_hz": "analysis.band_hz",
     "break_duration": "sources.initial_transient.break_duration",
@@ -174,68 +172,6 @@ class LaunchSetup:
             for name in names:
                 self.spectra[name] = source_spectra(self.case, self.clock, vsi[name])
         return {name: self.spectra[name] for name in names}
-
-
-def _flat(mapping, prefix=""):
-    """The dotted keys of a nested mapping and their values."""
-    out = {}
-    for key, value in mapping.items():
-        if isinstance(value, dict):
-            out.update(_flat(value, f"{prefix}{key}."))
-        else:
-            out[prefix + key] = value
-    return out
-
-
-class StageMemo:
-    """The stages of one preparation, each keyed by the case values it depends on, taken from a
-    previous set-up where its key is equal (the same deterministic build of the same inputs:
-    the value is bit-identical to building it again).
-
-    ``memo(name, keys, build, *extra)``: the stage ``name`` whose inputs are the case's dotted
-    ``keys`` (a key also stands for every key below it, e.g. ``"contact"``) and the hashable
-    ``extra`` values (inputs that are not case keys: a scenario override, an acceleration);
-    ``build()`` makes it. Model names are keys: a model file changed between the two
-    preparations is not seen (reuse within one study, one process).
-
-    Attributes
-    ----------
-    stages : dict
-        ``name -> (key, value)`` of this preparation (:attr:`LaunchSetup.stages`).
-    reused : list of str
-        The stages taken from the previous set-up.
-    """
-
-    def __init__(self, case, previous=None):
-        self.flat = _flat(case_to_dict(case))
-        self.previous = {} if previous is None else previous.stages
-        self.stages: dict = {}
-        self.reused: list[str] = []
-
-    def key(self, keys, *extra):
-        """The values of the case's ``keys`` (and those below them) and ``extra``."""
-        found = tuple(
-            (k, v)
-            for k, v in sorted(self.flat.items())
-            if any(k == p or k.startswith(p + ".") for p in keys)
-        )
-        return (tuple(keys), found, extra)
-
-    def __call__(self, name, keys, build, *extra):
-        key = self.key(keys, *extra)
-        old = self.previous.get(name)
-        if old is not None and old[0] == key:
-            value = old[1]
-            self.reused.append(name)
-        else:
-            value = build()
-        self.stages[name] = (key, value)
-        return value
-
-
-#: The case keys of the bodies (the vehicle's damping ratio is the free RPV's too).
-VEHICLE_BODY_KEYS = ("models.vehicle", "models.vehicle_parameters", "models.vehicle_damping_ratio")
-FREE_BODY_KEYS = ("models.free_rpv", "models.free_rpv_parameters", "models.vehicle_damping_ratio")
 
 
 def modes_reaching(modes, cutoff_hz, n_free):

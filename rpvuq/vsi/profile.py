@@ -14,11 +14,14 @@ is a bump that lifts the wheel.
 """
 
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
-from scipy.interpolate import CubicSpline
 
 from rpvuq.errors import ConfigError
+
+if TYPE_CHECKING:
+    from scipy.interpolate import CubicSpline
 
 __all__ = ["UnevennessProfile", "profile_derivatives"]
 
@@ -37,7 +40,7 @@ class UnevennessProfile:
 
     x: np.ndarray
     height: np.ndarray
-    _spline: CubicSpline = field(init=False, repr=False, compare=False)
+    _spline: "CubicSpline" = field(init=False, repr=False, compare=False)
 
     def __post_init__(self):
         x = np.asarray(self.x, dtype=float)
@@ -56,6 +59,8 @@ class UnevennessProfile:
         h.setflags(write=False)
         object.__setattr__(self, "x", x)
         object.__setattr__(self, "height", h)
+        from scipy.interpolate import CubicSpline  # ~0.3 s to import: where a profile is built
+
         object.__setattr__(self, "_spline", CubicSpline(x, h, bc_type="clamped"))
 
     def evaluate(self, x):

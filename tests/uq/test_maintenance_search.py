@@ -14,6 +14,7 @@ from hypothesis import strategies as st
 
 from rpvuq.errors import ConfigError
 from rpvuq.uq.maintenance_search import (
+    RTOL,
     brute_force_segments,
     greedy_segments,
     search_segments,
@@ -47,7 +48,9 @@ def test_the_search_finds_the_brute_force_optimum(seed, factor, max_segments):
     found = search_segments(*args)
     best, value = brute_force_segments(*args)
     assert found.proven and found.complete_size == max_segments
-    assert _key(found.value, len(found.chosen)) == pytest.approx(_key(value, len(best)), rel=1e-12)
+    # sets whose f differ by less than RTOL are ties (either may be found first): equal keys
+    # up to that
+    assert _key(found.value, len(found.chosen)) == pytest.approx(_key(value, len(best)), rel=RTOL)
     assert found.meets == (value <= 1.0)
 
 
@@ -58,7 +61,7 @@ def test_the_bound_prunes_and_the_count_is_reported():
     found = search_segments(response, basis, gains, levels, 0.9, 0.0, 12)
     best, value = brute_force_segments(response, basis, gains, levels, 0.9, 0.0, 12)
     assert found.proven and _key(found.value, len(found.chosen)) == pytest.approx(
-        _key(value, len(best)), rel=1e-12
+        _key(value, len(best)), rel=RTOL
     )
     assert found.pruned > 0
     assert found.evaluations < 2**12
