@@ -4,9 +4,10 @@ Every ``import`` and ``from ... import`` in ``rpvuq`` (at module level or inside
 import is still a dependency) is read with :mod:`ast`, without importing anything. The module
 graph must have no circle, and no layer may import a layer above it:
 
-    cli -> report, uq, study, config, io -> kernels -> ground (errors, checks, constants, paths)
+    cli -> report, uq, study, config, io -> kernels -> ground
 
-with the kernels ``fe``, ``dynamics``, ``spectral``, ``excitation``, ``models``, ``vsi``.
+with the kernels ``fe``, ``dynamics``, ``spectral``, ``excitation``, ``models``, ``vsi`` and the
+ground ``errors``, ``checks``, ``constants``, ``paths``, ``lazy``.
 """
 
 import ast
@@ -26,7 +27,7 @@ FORBIDDEN = {
     "uq": ("report", "cli"),
     "report": ("cli",),
 }
-GROUND = ("errors", "checks", "constants", "paths")
+GROUND = ("errors", "checks", "constants", "paths", "lazy")
 
 
 def module_name(path: Path) -> str:

@@ -2,7 +2,12 @@
 structures, constraints, sparse assembly,
 modal analysis, a dense planar beam, and Hermite shape functions along beam lines."""
 
+from rpvuq.fe.planar_beam import planar_beam
 from rpvuq.lazy import lazy_exports
+
+# ``planar_beam`` names both a submodule and its function: imported above so that the
+# package's name is the function (a lazy name would give way to the submodule once that is
+# imported)
 
 # fmt: off
 _EXPORTS = {
@@ -27,7 +32,7 @@ _EXPORTS = {
         "rayleigh_coefficients", "rayleigh_damping", "rayleigh_ratios", "rigid_body_vectors",
     ),
     "planar_beam": (
-        "PLANAR_SUPPORTS", "PlanarBeam", "planar_beam", "planar_beam_modes",
+        "PLANAR_SUPPORTS", "PlanarBeam", "planar_beam_modes",
     ),
     "shape": (
         "BeamLine", "LineShape", "hermite", "interpolate", "spread",
@@ -42,3 +47,4 @@ _EXPORTS = {
 # fmt: on
 
 __getattr__, __dir__, __all__ = lazy_exports(__name__, _EXPORTS)
+__all__ = [*__all__, "planar_beam"]
