@@ -7,28 +7,24 @@ peer, measured in the same run, is the bare interpreter (``python -c pass``): th
 import can go below. The import-time breakdown comes from one ``python -X importtime -c
 "import rpvuq.cli"``: the cumulative time of the heaviest modules is in the row's note.
 
-What the profile shows (the targets' ≤ 1 s): ``import rpvuq`` itself is light (rpvuq.errors
-only); ``rpvuq.cli`` pulls in ``rpvuq.io`` (xarray, hence pandas: about 0.7–1.2 s) and
-``rpvuq.config``, whose ``rpvuq.config.launch`` imports ``rpvuq.vsi.launch_coupling`` (the
-whole ``rpvuq.vsi``, ``rpvuq.fe`` and ``scipy.interpolate``/``scipy.optimize``: 0.6–0.7 s)
-and ``rpvuq.config.beam`` imports ``rpvuq.models.beams`` (``rpvuq.models`` and its definition
-package). ``rpvuq check`` needs neither xarray nor the solvers: importing ``rpvuq.io`` inside
-the commands that write results (``run``, ``modes``), and in ``rpvuq.config`` taking the few
-constants it needs from the kernels from a light module (or importing the kernels inside the
-validators that use them), would leave numpy, scipy's core and the config modules — the changes
-that would meet the target, in files this suite does not own.
+What the profile showed, and what was done (2026-12-20). ``import rpvuq.cli`` cost 0.6 s:
+``rpvuq.config.maintenance`` needs one module of ``rpvuq.excitation``, whose ``__init__``
+imported every excitation module (the release solvers, scipy.optimize). The kernel packages
+``excitation``, ``spectral``, ``vsi`` and ``fe`` now load their names on first use
+(:mod:`rpvuq.lazy`), scipy.signal (a window function in the maximax PSD) and
+scipy.interpolate (the unevenness spline) are imported where they are used, and the study's run
+layer (xarray and pandas, the sources' kernels, :mod:`rpvuq.study.launch_setup`) where a launch
+is run: ``import rpvuq.cli`` 0.6 -> 0.19 s, the beam case's check 0.7-0.9 -> 0.57 s,
+the reference launch's 1.5-1.7 -> 1.2-1.6 s (one BLAS thread, the machine shared with other
+work). ``tests/test_lazy.py`` keeps xarray, pandas, scipy.signal and numba out of both checks.
 
-The models package (issue 16/17): ``rpvuq.models`` now loads its names on first use (PEP 562),
-and scipy.spatial (panels) and scipy.sparse.csgraph (the connectivity check) are imported where
-a definition is read, so ``import rpvuq.models.beams`` (what a beam case's ``check`` needs from
-the models) costs rpvuq.fe and its scipy.sparse/scipy.linalg only: CPU time 0.48 -> 0.34 s,
-``import rpvuq.models`` 0.54 -> 0.04 s (median of 5, one BLAS thread, the shared 2-core machine
-under load). ``rpvuq check`` of the beam case stays at 1.7-1.8 s CPU: after the models it
-imports ``rpvuq.study``, whose ``__init__`` imports both studies (``rpvuq.study.launch``:
-scipy.signal, scipy.stats, xarray/pandas) to register them, about 1 s of it; ``rpvuq.fe``'s
-``__init__`` imports every fe module (scipy.sparse, scipy.linalg) for one constant. Registering
-the studies by kind name (imported when a case of that kind is checked or run) and a lazy
-``rpvuq.fe`` would leave the beam case's check about numpy, the config modules and rpvuq.fe.
+A launch case's check stays above the 1 s target because of its work, not its imports: issue 17
+requires that what ``check`` passes ``run`` does not refuse for input reasons, so the check
+loads the models, computes the retained modes of both bodies for the time-step rule (dense
+``eigh``, ~40 % of the check), smooths the measured rails (scipy's ``make_smoothing_spline``
+with GCV, ~15 %) and solves the thrust scale for the exit velocity (Brent on an RK4 run, ~20 %;
+the probes now integrate only to the run's end, 0.45 -> 0.23 s). The note of that row gives the
+split measured in the same run; ``rpvuq check --fast`` (the file alone) takes about 0.4 s.
 """
 
 import os
@@ -100,6 +96,63 @@ WATCHED = (
 )
 
 
+#: The work of a launch case's check, by the function that does it (cProfile's cumulative time).
+CHECK_WORK = {
+    "modal_analysis": "eigen-solves (time-step rule)",
+    "make_smoothing_spline": "measured rails smoothed",
+    "thrust_scale_for_exit": "thrust scale for the exit velocity",
+}
+
+_PROFILE_CHECK = """
+import cProfile, json, pstats, sys, time
+t0 = time.perf_counter()
+import rpvuq.cli, rpvuq.study.launch
+t1 = time.perf_counter()
+profile = cProfile.Profile()
+profile.enable()
+try:
+    rpvuq.cli.main(["check", sys.argv[1]])
+except SystemExit as exc:
+    assert not exc.code
+profile.disable()
+t2 = time.perf_counter()
+stats = pstats.Stats(profile).stats
+work = {}
+for (_, _, name), (_, _, _, cumulative, _) in stats.items():
+    if name in json.loads(sys.argv[2]):
+        work[name] = work.get(name, 0.0) + cumulative
+print(json.dumps({"imports": t1 - t0, "check": t2 - t1, "work": work}))
+"""
+
+
+def check_breakdown(case=CASE):
+    """Seconds of ``rpvuq check CASE`` in one fresh interpreter: the imports of the CLI and the
+    launch study, the check itself (profiled: times are inflated by cProfile, the shares are
+    what the note quotes) and the cumulative time of each :data:`CHECK_WORK` function."""
+    import json
+
+    out = subprocess.run(
+        [sys.executable, "-c", _PROFILE_CHECK, str(case), json.dumps(list(CHECK_WORK))],
+        check=True,
+        capture_output=True,
+        text=True,
+        env=_env(),
+        cwd=ROOT,
+    ).stdout
+    return json.loads(out.splitlines()[-1])
+
+
+def _check_note(parts) -> str:
+    imports, check = parts["imports"], parts["check"]
+    shares = ", ".join(
+        f"{CHECK_WORK[name]} {100 * t / check:.0f} %" for name, t in parts["work"].items()
+    )
+    return (
+        f"imports (rpvuq.cli + rpvuq.study.launch) {imports:.2f} s; the check itself "
+        f"{check:.2f} s under cProfile, of it: {shares}"
+    )
+
+
 def run(quick: bool) -> list:
     """Rows of the table (see the module docstring)."""
     repeat = 1 if quick else 5
@@ -134,4 +187,5 @@ def run(quick: bool) -> list:
             )
         )
     rows[1].note = f"-X importtime: rpvuq.cli {total:.2f} s cumulative; {breakdown}"
+    rows[2].note = _check_note(check_breakdown())
     return rows
