@@ -60,7 +60,10 @@ the diagonal modal matrices as views of one array, ``dsygvd`` (all pairs) for up
 dofs (6 µs against ``dsygvx``'s 9 µs at 8 dofs). After: 0.173 ms (``--only moving_force``,
 00:47 UTC, load 1.5–1.9, before the last two changes), 53–55× OpenSees in four runs at load
 1.5–3; ``deflection_rows`` and the ``BeamLine`` checks (in ``rpvuq.fe.shape``, about 45 µs
-together) are now the largest single items.
+together) are now the largest single items. Then (2026-12-20): the ``BeamLine`` checks by its
+ends and one min of the differences, its dof checks by dtype kind and min (18–29 -> 8–14 µs in
+alternating timeit runs), and ``deflection_rows`` without the two ``np.clip`` calls (on the line
+xi is in [0, 1] by construction; bitwise equal on 2,000 random lines): 34–54 -> 31–46 µs.
 
 Part of ``experiments/benchmarks/run.py``; ``--only moving_force`` runs it alone.
 """

@@ -13,6 +13,7 @@ and :func:`spread` turns point loads into consistent nodal loads (its transpose,
 work: ``spread(p) · u == p · interpolate(u)``).
 """
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -158,8 +159,16 @@ class BeamLine:
     rotation_sign: int = -1
 
     def __post_init__(self):
+        # checks by the ends and one min of the differences (a NaN anywhere makes the min NaN,
+        # which fails the test; finite ends of an increasing array bound every entry): the
+        # line is built on every beam, so its checks are on the path of a 0.2 ms moving-force run
         c = np.array(self.coordinates, dtype=float)
-        if c.ndim != 1 or len(c) < 2 or not np.all(np.isfinite(c)) or np.any(np.diff(c) <= 0):
+        if (
+            c.ndim != 1
+            or c.size < 2
+            or not (math.isfinite(c[0]) and math.isfinite(c[-1]))
+            or not (c[1:] - c[:-1]).min() > 0
+        ):
             raise ConfigError(
                 "coordinates must be a finite, strictly increasing 1-D array of at "
                 f"least 2 positions, got {self.coordinates!r}"
@@ -167,11 +176,9 @@ class BeamLine:
         dofs = {}
         for name in ("displacement_dofs", "rotation_dofs"):
             value = np.asarray(getattr(self, name))
-            if value.shape != c.shape or (
-                value.size and not np.issubdtype(value.dtype, np.integer)
-            ):
+            if value.shape != c.shape or value.dtype.kind not in "iu":
                 raise ConfigError(f"{name} must be integers of shape {c.shape}, got {value!r}")
-            if np.any(value < 0):
+            if value.min() < 0:
                 raise ConfigError(f"{name} must be >= 0")
             dofs[name] = np.array(value, dtype=np.int64)
         if self.rotation_sign not in (1, -1):
@@ -240,9 +247,14 @@ class BeamLine:
             raise ConfigError(f"x must be a 1-D array of positions (no NaN), got shape {x.shape}")
         c = self.coordinates
         on_line = (x >= c[0]) & (x <= c[-1])
-        element = np.clip(np.searchsorted(c, x, side="right") - 1, 0, len(c) - 2)
-        h = c[element + 1] - c[element]
-        xi = np.clip(np.where(on_line, (x - c[element]) / h, 0.0), 0.0, 1.0)
+        element = np.searchsorted(c, x, side="right") - 1
+        np.minimum(element, c.size - 2, out=element)
+        np.maximum(element, 0, out=element)
+        left = c[element]
+        h = c[element + 1] - left
+        # on the line x lies in [c_e, c_e+1], so xi in [0, 1] without clipping (x - c_e <= h
+        # after rounding too); off it xi is set to 0 and N masked below
+        xi = np.where(on_line, (x - left) / h, 0.0)
         x2, x3 = xi * xi, xi * xi * xi
         n = np.empty((x.size, 4))
         n[:, 0] = 1 - 3 * x2 + 2 * x3

@@ -165,6 +165,31 @@ def test_rotation_sign_matches_the_frame_element():
     assert np.isclose(interpolate(u, root, "N_xx")[0], -p * length / (E * INERTIA), rtol=1e-10)
 
 
+@pytest.mark.parametrize(
+    "coordinates",
+    [
+        [0.0, np.nan, 2.0],
+        [0.0, np.inf, 2.0],
+        [np.nan, 1.0],
+        [0.0, -np.inf],
+        [0.0, 2.0, 1.0, 3.0],
+        [1.0],
+        [[0.0, 1.0]],
+    ],
+)
+def test_a_line_refuses_coordinates_that_are_not_finite_and_increasing(coordinates):
+    c = np.array(coordinates)
+    dofs = np.arange(c.size).reshape(c.shape)
+    with pytest.raises(ConfigError, match="finite, strictly increasing"):
+        BeamLine(c, 2 * dofs, 2 * dofs + 1)
+
+
+@pytest.mark.parametrize("dofs", [np.array([0, -1]), np.array([True, False]), np.array([0.0, 2.0])])
+def test_a_line_refuses_dofs_that_are_not_nonnegative_integers(dofs):
+    with pytest.raises(ConfigError, match="displacement_dofs must be"):
+        BeamLine(np.array([0.0, 1.0]), dofs, np.array([1, 3]))
+
+
 def test_bad_arguments():
     with pytest.raises(ConfigError, match="increasing"):
         BeamLine(np.array([0.0, 0.0]), np.array([0, 2]), np.array([1, 3]))
