@@ -57,18 +57,19 @@ def _median_wall(args, repeat):
     return float(np.median(times))
 
 
+def _python(*args):
+    """(stdout, stderr) of ``python ARGS`` in a fresh interpreter (the worktree first)."""
+    out = subprocess.run(
+        [sys.executable, *args], check=True, capture_output=True, text=True, env=_env(), cwd=ROOT
+    )
+    return out.stdout, out.stderr
+
+
 def import_breakdown(module="rpvuq.cli", top=8):
     """(cumulative seconds of ``module``, [(name, cumulative seconds)] of the :data:`WATCHED`
     modules, largest first), as ``python -X importtime`` reports them (a module is counted
     where it is first imported)."""
-    out = subprocess.run(
-        [sys.executable, "-X", "importtime", "-c", f"import {module}"],
-        check=True,
-        capture_output=True,
-        text=True,
-        env=_env(),
-        cwd=ROOT,
-    ).stderr
+    _, out = _python("-X", "importtime", "-c", f"import {module}")
     rows = []
     for line in out.splitlines():
         m = re.match(r"import time:\s+(\d+) \|\s+(\d+) \|(\s*)(\S+)", line)
@@ -131,14 +132,7 @@ def check_breakdown(case=CASE):
     what the note quotes) and the cumulative time of each :data:`CHECK_WORK` function."""
     import json
 
-    out = subprocess.run(
-        [sys.executable, "-c", _PROFILE_CHECK, str(case), json.dumps(list(CHECK_WORK))],
-        check=True,
-        capture_output=True,
-        text=True,
-        env=_env(),
-        cwd=ROOT,
-    ).stdout
+    out, _ = _python("-c", _PROFILE_CHECK, str(case), json.dumps(list(CHECK_WORK)))
     return json.loads(out.splitlines()[-1])
 
 

@@ -65,31 +65,31 @@ def parse(data: dict, base_dir: Path | str = "."):
     return parse_case(data, base_dir)
 
 
-def set_path(data: dict, path: str, value) -> dict:
-    """Copy of ``data`` with the key path (``a.b``, ``vehicles[1].c``) set to ``value``."""
-    out = copy.deepcopy(data)
+def _parent(data: dict, path: str, create: bool):
+    """The table holding the last key of ``path`` (``a.b``, ``vehicles[1].c``), and that key."""
     *parents, last = path.split(".")
-    node = out
+    node = data
     for part in parents:
         if "[" in part:
             name, index = part[:-1].split("[")
             node = node[name][int(index)]
         else:
-            node = node.setdefault(part, {})
+            node = node.setdefault(part, {}) if create else node[part]
+    return node, last
+
+
+def set_path(data: dict, path: str, value) -> dict:
+    """Copy of ``data`` with the key path (``a.b``, ``vehicles[1].c``) set to ``value``."""
+    out = copy.deepcopy(data)
+    node, last = _parent(out, path, create=True)
     node[last] = value
     return out
 
 
 def drop_path(data: dict, path: str) -> dict:
+    """Copy of ``data`` without the key path."""
     out = copy.deepcopy(data)
-    *parents, last = path.split(".")
-    node = out
-    for part in parents:
-        if "[" in part:
-            name, index = part[:-1].split("[")
-            node = node[name][int(index)]
-        else:
-            node = node[part]
+    node, last = _parent(out, path, create=False)
     del node[last]
     return out
 
