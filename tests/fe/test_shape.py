@@ -90,6 +90,28 @@ def test_spread_is_transpose_of_interpolate(seed, p):
         assert np.allclose(mat.T @ loads[0], f[0], rtol=1e-13, atol=floor)
 
 
+@settings(max_examples=40, deadline=None)
+@given(
+    gaps=st.lists(st.floats(0.05, 5.0), min_size=1, max_size=8),
+    points=st.lists(st.floats(-3.0, 30.0), min_size=1, max_size=30),
+    sign=st.sampled_from([1, -1]),
+)
+def test_deflection_rows_are_the_deflection_part_of_evaluate(gaps, points, sign):
+    """``deflection_rows`` (the moving load's fast path) gives ``evaluate``'s dofs and ``N``:
+    the same dofs, the same coefficients to a few ulp of the largest |N| entry (1 for the
+    displacement functions, h for the rotation ones), zero off the line."""
+    coords = np.concatenate([[0.0], np.cumsum(gaps)])
+    line = _line(coords, sign)
+    x = np.concatenate([points, coords])  # the nodes themselves included
+    dofs, n = line.deflection_rows(x)
+    shape = line.evaluate(x)
+    on = shape.on_line
+    assert np.array_equal(dofs[on], shape.dofs[on])
+    scale = max(1.0, max(gaps))
+    np.testing.assert_allclose(n, shape.N, rtol=0.0, atol=8 * np.finfo(float).eps * scale)
+    assert not n[~on].any()
+
+
 def test_points_off_the_line_read_and_load_nothing():
     """Outside [x_0, x_n] the coefficients are zero (exact); end points are on the line."""
     line = _line(np.array([0.0, 1.0, 2.5]), -1)
