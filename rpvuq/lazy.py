@@ -2,7 +2,8 @@
 
 A package's ``__init__`` lists which submodule holds each public name; importing the package
 then costs nothing, and ``rpvuq.excitation.ThrustProfile`` (or ``from rpvuq.excitation import
-ThrustProfile``) imports ``rpvuq.excitation.thrust`` when it is first asked for. What one
+ThrustProfile``) imports ``rpvuq.excitation.thrust`` when it is first asked for, and a
+submodule (``rpvuq.excitation.engine``) is imported when it is first named. What one
 command needs is what it imports: ``rpvuq check`` of a case does not pay for the solvers and
 spectral libraries it never calls.
 """
@@ -26,11 +27,16 @@ def lazy_exports(package: str, exports: dict[str, tuple[str, ...]]):
     public = list(owner)
 
     def __getattr__(name: str):
-        try:
-            module = owner[name]
-        except KeyError:
-            raise AttributeError(f"module {package!r} has no attribute {name!r}") from None
-        value = getattr(importlib.import_module(f"{package}.{module}"), name)
+        if name not in owner:
+            # a submodule not imported yet (``rpvuq.fe.modal`` after ``import rpvuq.fe``), as
+            # when the package imported all of them; anything else is not there
+            try:
+                return importlib.import_module(f"{package}.{name}")
+            except ModuleNotFoundError as exc:
+                if exc.name != f"{package}.{name}":
+                    raise
+                raise AttributeError(f"module {package!r} has no attribute {name!r}") from None
+        value = getattr(importlib.import_module(f"{package}.{owner[name]}"), name)
         setattr(importlib.import_module(package), name, value)
         return value
 

@@ -51,6 +51,17 @@ def test_an_unknown_name_is_an_attribute_error_naming_it():
     assert not hasattr(rpvuq.fe, "no_such_thing")
 
 
+def test_a_submodule_is_imported_when_first_named():
+    """As when the package imported every submodule: ``rpvuq.spectral.inverse`` after a bare
+    ``import rpvuq.spectral`` (checked in a fresh interpreter)."""
+    loaded = _modules_after(
+        "import rpvuq.spectral\n"
+        "assert 'rpvuq.spectral.inverse' not in sys.modules\n"
+        "assert rpvuq.spectral.inverse.inverse_input_psd is rpvuq.spectral.inverse_input_psd\n"
+    )
+    assert "rpvuq.spectral.inverse" in loaded
+
+
 def test_a_resolved_name_is_kept_on_the_package():
     sys.modules.pop("_lazy_probe", None)
     probe = types.ModuleType("_lazy_probe")
