@@ -442,6 +442,8 @@ def _numba_kernel(parallel: bool):
     if parallel not in _NUMBA_KERNELS:
         from numba import njit, prange
 
+        from rpvuq.dynamics.modal_lanes import fma
+
         tasks = prange if parallel else range
 
         @njit(parallel=parallel, cache=True, fastmath={"contract"})
@@ -501,20 +503,20 @@ def _numba_kernel(parallel: bool):
                         n_0, n_1, n_2, n_3 = f_0[k + 1], f_1[k + 1], f_2[k + 1], f_3[k + 1]
                         d_0, d_1, d_2, d_3 = n_0 - p_0, n_1 - p_1, n_2 - p_2, n_3 - p_3
                         x_0, v_0 = (
-                            (bh_0 * p_0 + br_0 * d_0) + (a11_0 * x_0 + a12_0 * v_0),
-                            (ch_0 * p_0 + cr_0 * d_0) + (a21_0 * x_0 + a22_0 * v_0),
+                            fma(bh_0, p_0, br_0 * d_0) + fma(a12_0, v_0, a11_0 * x_0),
+                            fma(ch_0, p_0, cr_0 * d_0) + fma(a22_0, v_0, a21_0 * x_0),
                         )
                         x_1, v_1 = (
-                            (bh_1 * p_1 + br_1 * d_1) + (a11_1 * x_1 + a12_1 * v_1),
-                            (ch_1 * p_1 + cr_1 * d_1) + (a21_1 * x_1 + a22_1 * v_1),
+                            fma(bh_1, p_1, br_1 * d_1) + fma(a12_1, v_1, a11_1 * x_1),
+                            fma(ch_1, p_1, cr_1 * d_1) + fma(a22_1, v_1, a21_1 * x_1),
                         )
                         x_2, v_2 = (
-                            (bh_2 * p_2 + br_2 * d_2) + (a11_2 * x_2 + a12_2 * v_2),
-                            (ch_2 * p_2 + cr_2 * d_2) + (a21_2 * x_2 + a22_2 * v_2),
+                            fma(bh_2, p_2, br_2 * d_2) + fma(a12_2, v_2, a11_2 * x_2),
+                            fma(ch_2, p_2, cr_2 * d_2) + fma(a22_2, v_2, a21_2 * x_2),
                         )
                         x_3, v_3 = (
-                            (bh_3 * p_3 + br_3 * d_3) + (a11_3 * x_3 + a12_3 * v_3),
-                            (ch_3 * p_3 + cr_3 * d_3) + (a21_3 * x_3 + a22_3 * v_3),
+                            fma(bh_3, p_3, br_3 * d_3) + fma(a12_3, v_3, a11_3 * x_3),
+                            fma(ch_3, p_3, cr_3 * d_3) + fma(a22_3, v_3, a21_3 * x_3),
                         )
                         p_0, p_1, p_2, p_3 = n_0, n_1, n_2, n_3
 
@@ -582,20 +584,65 @@ def _numba_coefficients(omega, zeta, dt) -> np.ndarray:
 
 
 def _run_numba(force, coef, damp, stiff, q0, qd0, q, qd, qdd):
+    """The displacement alone: whole groups of lanes by the SIMD lane kernel
+    (:mod:`rpvuq.dynamics.modal_lanes`, 2.7-3.4x fewer cycles per lane-step), the rest by the
+    scalar kernel; with more outputs, the scalar kernel alone (which writes them at the
+    memory's pace already: the transposed stores of three outputs were slower)."""
     n_batch, m, nt = force.shape
-    # a parallel launch costs tens of microseconds (milliseconds on a loaded machine): small
-    # problems run on the calling thread
-    parallel = n_batch * m * nt >= _PARALLEL_FROM
-    if parallel:
+    n_lanes = n_batch * m
+    split = 0
+    if q is not None and qd is None and qdd is None:
+        from rpvuq.dynamics.modal_lanes import GROUP, lane_kernel
+
+        split = n_lanes - n_lanes % GROUP
+    if split:
+        _launch(
+            lambda par: lane_kernel(par)(
+                force.reshape(n_lanes, nt)[:split],
+                coef,
+                q0.reshape(-1)[:split],
+                qd0.reshape(-1)[:split],
+                q.reshape(n_lanes, nt)[:split],
+            ),
+            split * nt,
+        )
+    if split < n_lanes:
+        # the scalar kernel takes lane i's mode as i % m: hand it whole samples, from the one
+        # that holds the first lane left over (the lanes before it, redone, get the same values)
+        first = split // m
+
+        def tail(a):
+            return None if a is None else a[first:]
+
+        _launch(
+            lambda par: _run_kernel(
+                _numba_kernel(par),
+                force[first:],
+                coef,
+                damp,
+                stiff,
+                q0[first:],
+                qd0[first:],
+                tail(q),
+                tail(qd),
+                tail(qdd),
+            ),
+            (n_batch - first) * m * nt,
+        )
+
+
+def _launch(call, lane_steps):
+    """``call(parallel)``: lanes in parallel from ``_PARALLEL_FROM`` lane-steps (a parallel
+    launch costs tens of microseconds, milliseconds on a loaded machine), handed out in chunks
+    (dynamically) rather than one equal share per thread, so that a thread that the OS holds
+    back (a machine shared with other work) does not hold up the whole call."""
+    if lane_steps >= _PARALLEL_FROM:
         from numba import parallel_chunksize
 
-        # groups handed out in chunks (dynamically) rather than one equal share per thread,
-        # so that a thread that the OS holds back (a machine shared with other work) does not
-        # hold up the whole call
         with parallel_chunksize(_PARALLEL_CHUNK):
-            _run_kernel(_numba_kernel(True), force, coef, damp, stiff, q0, qd0, q, qd, qdd)
+            call(True)
     else:
-        _run_kernel(_numba_kernel(False), force, coef, damp, stiff, q0, qd0, q, qd, qdd)
+        call(False)
 
 
 def _run_kernel(kernel, force, coef, damp, stiff, q0, qd0, q, qd, qdd):
