@@ -32,12 +32,15 @@ from numba.extending import intrinsic
 __all__ = ["GROUP", "fma", "lane_kernel"]
 
 _WIDTH = 8  # doubles per SIMD vector (AVX-512; LLVM splits it on narrower machines)
-_VECTORS = 2  # vectors of lanes advanced side by side
+_VECTORS = 1  # vectors of lanes advanced side by side (2: fewer cycles in cache, as fast at scale)
+_PREFETCH = 256  # samples ahead along each load row that are prefetched (software prefetch)
 #: Lanes per task of :func:`lane_kernel`; the lanes of a last, shorter group are left to the
 #: scalar kernel.
 GROUP = _WIDTH * _VECTORS
 _DOUBLE = ir.DoubleType()
 _VEC = ir.VectorType(_DOUBLE, _WIDTH)
+_INT32 = ir.IntType(32)
+_BYTE_POINTER = ir.IntType(8).as_pointer()
 # work buffer of a task, in rows of GROUP lanes: the state (q, q̇, f) at the next sample, then
 # the coefficients a11, a12, b_hold, b_ramp, a21, a22, c_hold, c_ramp
 _STATE_ROWS = 3
@@ -125,6 +128,12 @@ def _advance_chunks(typingctx, force, q, work, lane0, n_chunks):
         def pointer(data, offset):
             return builder.bitcast(builder.gep(data, [offset]), _VEC.as_pointer())
 
+        prefetch = cgutils.get_or_insert_function(
+            builder.module,
+            ir.FunctionType(ir.VoidType(), [_BYTE_POINTER, _INT32, _INT32, _INT32]),
+            "llvm.prefetch.p0",
+        )
+
         def pair(a, b, c, d):  # fma(a, b, c · d)
             return builder.call(fma_vec, [a, b, builder.fmul(c, d)])
 
@@ -142,6 +151,8 @@ def _advance_chunks(typingctx, force, q, work, lane0, n_chunks):
             [builder.mul(builder.add(lane0, const(_WIDTH * g + r)), nt) for r in range(_WIDTH)]
             for g in range(_VECTORS)
         ]
+        ahead_by = const(_PREFETCH)
+        flags = [ir.Constant(_INT32, i) for i in (0, 3, 1)]
         with cgutils.for_range(builder, n_chunks) as loop:
             k = builder.mul(loop.index, const(_WIDTH))
             k1 = builder.add(k, const(1))
@@ -152,6 +163,9 @@ def _advance_chunks(typingctx, force, q, work, lane0, n_chunks):
                     builder.load(pointer(f_arr.data, builder.add(row, k1)), align=8)
                     for row in rows[g]
                 ]
+                for row in rows[g]:  # read, keep in all cache levels, data
+                    ahead = builder.gep(f_arr.data, [builder.add(row, builder.add(k1, ahead_by))])
+                    builder.call(prefetch, [builder.bitcast(ahead, _BYTE_POINTER), *flags])
                 history = []
                 for nxt in _transpose(builder, loads):  # the load at samples k+1 … k+8
                     history.append(x)
