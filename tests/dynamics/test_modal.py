@@ -404,9 +404,10 @@ def test_property_batch_independence(seed, n_batch, nt):
 
 
 def test_backends_agree_on_a_large_batch():
-    """Above about a million lane-steps the numba kernel runs its lanes in parallel (below, on
-    the calling thread): both sizes agree with the numpy kernel to 1e-13 relative, and the
-    odd lane count leaves a last group short of lanes."""
+    """Above about a million lane-steps the numba kernels run their lanes in parallel (below,
+    on the calling thread): both sizes agree with the numpy kernel to 1e-13 relative, and the
+    odd lane count leaves a last group short of lanes (of 4 in the scalar kernel, of 8 in the
+    vector kernel of q alone, whose result equals the full one's)."""
     rng = np.random.default_rng(7)
     omega = np.r_[0.0, rng.uniform(0.0, 3000.0, 12)]
     zeta = rng.uniform(0.0, 0.9, 13)
@@ -420,3 +421,76 @@ def test_backends_agree_on_a_large_batch():
         for name in ("q", "qd", "qdd"):
             x, y = getattr(a, name), getattr(b, name)
             assert np.max(np.abs(x - y)) <= 1e-13 * np.max(np.abs(y))
+        alone = integrate_modal(
+            omega, zeta, batch, 2e-4, q0[: len(batch)], qd0[: len(batch)], outputs="q"
+        )
+        np.testing.assert_array_equal(alone.q, a.q)
+
+
+# --------------------------------------------------------------------------------------------
+# q alone: whole groups of 8 lanes run in SIMD registers (rpvuq.dynamics.modal_lanes), 8 steps
+# per chunk, the remaining steps and lanes on scalars
+
+
+@pytest.mark.parametrize("nt", [1, 2, 8, 9, 10, 17, 64, 65, 203])
+@pytest.mark.parametrize("n_batch", [1, 3, 4])
+def test_q_alone_equals_the_full_result_bit_for_bit(nt, n_batch):
+    """The vector kernel (q alone) rounds as the scalar kernel (all outputs): the two fused
+    multiply-adds of a step are spelled out in both, so the samples are identical; 6 modes
+    give 6, 18 and 24 lanes (none, two and three whole groups of 8 and a rest), and nt covers
+    no chunk, whole chunks of 8 steps and every kind of remainder."""
+    rng = np.random.default_rng(nt + 100 * n_batch)
+    omega = np.r_[0.0, rng.uniform(0.0, 4000.0, 5)]
+    zeta = rng.uniform(0.0, 0.99, 6)
+    force = rng.standard_normal((n_batch, 6, nt))
+    q0, qd0 = rng.standard_normal((2, n_batch, 6))
+    alone = integrate_modal(omega, zeta, force, 1e-3, q0, qd0, outputs="q", backend="numba")
+    full = integrate_modal(omega, zeta, force, 1e-3, q0, qd0, backend="numba")
+    assert alone.qd is None and alone.qdd is None
+    np.testing.assert_array_equal(alone.q, full.q)
+
+
+@pytest.mark.parametrize("nt", [2, 9, 64, 65, 1001])
+def test_q_alone_agrees_with_the_numpy_backend(nt):
+    """24 lanes (3 groups of 8) of random modes (rigid, both sides of the series switch,
+    ω Δt up to 4), q alone: the numba vector kernel and the numpy blocked kernel agree to
+    1e-13 relative (round-off of two different evaluation orders over up to 1,000 steps)."""
+    rng = np.random.default_rng(nt)
+    omega = np.r_[0.0, rng.uniform(0.0, 4000.0, 7)]
+    zeta = rng.uniform(0.0, 0.99, 8)
+    force = rng.standard_normal((3, 8, nt))
+    q0, qd0 = rng.standard_normal((2, 3, 8))
+    a = integrate_modal(omega, zeta, force, 1e-3, q0, qd0, outputs="q", backend="numba").q
+    b = integrate_modal(omega, zeta, force, 1e-3, q0, qd0, outputs="q", backend="numpy").q
+    assert np.max(np.abs(a - b)) <= 1e-13 * np.max(np.abs(b))
+
+
+@pytest.mark.parametrize("w", [1e-7, 0.9, 1.1, 37.0])
+def test_q_alone_free_vibration_and_ramp_match_closed_forms(w):
+    """16 lanes (two vector groups), q alone, 61 samples (7 chunks of 8 steps and 4 more):
+    free vibration from (q0, qd0) in 8 lanes and a ramp load from rest in the other 8, with 8
+    damping ratios; against the closed forms (their Taylor series where ω t < 1), 1e-12
+    relative as the scalar tests above."""
+    omega, nt, r = 3.0, 61, 4.0
+    dt = w / omega
+    t = dt * np.arange(nt)
+    zeta = np.linspace(0.0, 0.95, 8)
+    q0, qd0 = 0.3, -2.0
+    force = np.zeros((2, 8, nt))
+    force[1] = r * t
+    init_q = np.array([np.full(8, q0), np.zeros(8)])
+    init_v = np.array([np.full(8, qd0), np.zeros(8)])
+    h = integrate_modal(np.full(8, omega), zeta, force, dt, init_q, init_v, outputs="q")
+    for i, z in enumerate(zeta):
+        free, _ = homogeneous(omega, z, t, q0, qd0)
+        if omega * t[-1] < 1.0:
+            ramp, _ = taylor_response(omega, z, t, [0.0, r])
+        else:
+            ramp, _ = response(
+                omega,
+                z,
+                t,
+                lambda s, z=z: (r / omega**2 * (s - 2 * z / omega), 0 * s + r / omega**2),
+            )
+        assert np.max(np.abs(h.q[0, i] - free)) <= 1e-12 * np.max(np.abs(free))
+        assert rel_err(h.q[1, i], ramp) < 1e-12
