@@ -37,16 +37,29 @@ What bounds the targets: lfilter's own time for q alone is 10–15× the floor (
 two arrays), so 10× lfilter there needs rpvuq within about 1.0–1.5× of the floor; with other
 work on both cores rpvuq's kernel runs at 1.3–3.6× the floor measured beside it.
 
-Why q alone is further from its floor than the three outputs (2026-12-20): q alone moves half the
-bytes of the three outputs but does the same recursion (the velocity is part of the state), so
-its kernel is bound by arithmetic, not by memory: about 15 floating-point operations per lane and
-step on scalars (0.136 s for 1.28e8 lane-steps on 2 threads in the quiet run, about 6–7 cycles
-per lane-step per thread), against the three outputs' 0.176 s at 1.15× their floor. Compiling
-the kernel with fused multiply-adds only (numba ``fastmath={"contract"}``: no reassociation)
-takes a third of the operations off: 16 × 100 × 20,000, q alone, 0.054 → 0.049 s in alternating
-runs at load 3.5 (three outputs unchanged within the noise), samples within 1.2e-15 relative of
-before. The rest would need the lanes in SIMD registers (a tile-transposed kernel with the lane
-loop innermost, tried: numba did not vectorise it and it ran 4× slower), left undone.
+Why q alone was further from its floor (2026-12-20): it moves half the bytes of the three
+outputs but does the same recursion, so its scalar kernel is bound by arithmetic: about 3 cycles
+per lane-step in cache (one thread, 64 lanes × 2,000 steps: 8 multiplies or FMAs and 3 adds per
+lane-step on scalars), 0.126 s for 64 × 100 × 20,000 against a floor of about 0.07 s. Making
+each step cheaper needs the lanes in SIMD registers, while the data lie along time in each lane's
+row. Tried, in alternating runs on 16 × 100 × 20,000 (2 threads) and in cache on one thread:
+(1) a lane-innermost loop over transposed (T, L) tiles held in one 1-D work buffer (constant
+offsets, so no alias checks): LLVM vectorises the recursion (packed FMAs, 0.8 cycles per
+lane-step), but the tile transposes stay scalar at 0.6–0.7 cycles per element each way (with
+signed indices every element also carries numba's wrap-around check; unsigned indices remove it
+and turn the recursion's loads into gathers): 0.5–1.0× the scalar kernel; (2) the load terms
+vectorised along time into an L1 buffer, the scalar chains left with the state products only:
+1.0–1.15×; (3) the lane loop straight across the rows (gathers and scatters): 0.3×; (4) the
+kernel now used (``rpvuq.dynamics.modal_lanes``): LLVM vector code through a numba intrinsic,
+per chunk of 8 steps and 8 lanes one 64-byte load per row, an 8 × 8 transpose in registers, 8
+steps with the state in zmm registers, the displacements transposed back and stored per row:
+1.07 cycles per lane-step in cache (2 vectors of lanes side by side: 0.86) against 2.9. At
+scale the 8–16 concurrent row streams per thread held it to 1.1–1.4× until a software prefetch
+256 samples ahead on each load row: 64 × 100 × 20,000, q alone, 0.109–0.126 → 0.058–0.067 s
+(1.6–2.1× in alternating runs, 2 threads); the full run above: 0.0643 s, 13.4× lfilter, 0.99×
+the floor (before: 0.126 s, 7.8×). Its samples equal the scalar kernel's bit for bit (both spell
+out the step's two FMAs). For three outputs the transposed stores to three arrays made the
+vector kernel 0.5–0.9× the scalar one, which is kept for them (0.19–0.21 s, unchanged).
 
 Sizes: 64 × 100 × 20,000 (1 GB per float64 array, about 8 GB in all; the batch is cut where the
 machine has less free memory, and the row says so); quick: 4 × 100 × 5,000. Part of

@@ -32,7 +32,10 @@ numba installed, a compiled kernel runs four lanes at a time, their states in re
 independent dependency chains per step), groups of lanes in parallel from about a million
 lane-steps (on the calling thread below, where a parallel launch would cost more than the work);
 the coefficients are computed in compiled code too. Each lane is read and written once, in order
-(one pass over memory). Without numba, a pure-numpy blocked form is used: the response inside
+(one pass over memory). For the displacement alone, whose scalar kernel is bound by its
+arithmetic rather than by memory, groups of 8 lanes run in SIMD registers instead
+(:mod:`rpvuq.dynamics.modal_lanes`), with the same roundings: the samples are identical. Without
+numba, a pure-numpy blocked form is used: the response inside
 blocks of ``L`` steps is a lower-triangular Toeplitz product (one matrix multiplication per block
 row, done by BLAS) plus the free response from the block's initial state, and only the block
 boundary states are propagated sequentially (``x_{(b+1)L} = A^L x̃_b + …``). Both give the same
@@ -448,11 +451,10 @@ def _numba_kernel(parallel: bool):
 
         @njit(parallel=parallel, cache=True, fastmath={"contract"})
         def kernel(force, coef, damp, stiff, q0, qd0, q, qd, qdd, want_q, want_qd, want_qdd):
-            # fastmath "contract" only: a * x + b fused into one FMA (one rounding instead of
-            # two; no reassociation, no finite-math assumptions). The recursion is bound by its
-            # arithmetic (about 15 operations per lane and step on scalars), not by memory,
-            # for q alone: fused, 0.054 -> 0.049 s for 16 x 100 x 20,000 lanes (q only, 2
-            # threads, load average 3.5), samples within 1.2e-15 relative of the unfused ones.
+            # The step's two fused multiply-adds are spelled out (fma: one rounding each), as
+            # in the vector kernel of q alone (rpvuq.dynamics.modal_lanes), so that both give
+            # the same samples whatever the compiler would fuse; fastmath "contract" (no
+            # reassociation, no finite-math assumptions) fuses the rest (q̈).
             # Four lanes per task, each lane's state, load sample and coefficients in local
             # scalars (registers): four independent dependency chains per step, interleaved
             # by the compiler, with no load or store on a chain. Every lane still reads and
@@ -585,9 +587,9 @@ def _numba_coefficients(omega, zeta, dt) -> np.ndarray:
 
 def _run_numba(force, coef, damp, stiff, q0, qd0, q, qd, qdd):
     """The displacement alone: whole groups of lanes by the SIMD lane kernel
-    (:mod:`rpvuq.dynamics.modal_lanes`, 2.7-3.4x fewer cycles per lane-step), the rest by the
-    scalar kernel; with more outputs, the scalar kernel alone (which writes them at the
-    memory's pace already: the transposed stores of three outputs were slower)."""
+    (:mod:`rpvuq.dynamics.modal_lanes`, about 2.7x fewer cycles per lane-step in cache), the
+    rest by the scalar kernel; with more outputs, the scalar kernel alone (which writes them
+    near the memory's pace already; transposed stores of three outputs were slower)."""
     n_batch, m, nt = force.shape
     n_lanes = n_batch * m
     split = 0
