@@ -56,10 +56,12 @@ steps with the state in zmm registers, the displacements transposed back and sto
 1.07 cycles per lane-step in cache (2 vectors of lanes side by side: 0.86) against 2.9. At
 scale the 8–16 concurrent row streams per thread held it to 1.1–1.4× until a software prefetch
 256 samples ahead on each load row: 64 × 100 × 20,000, q alone, 0.109–0.126 → 0.058–0.067 s
-(1.6–2.1× in alternating runs, 2 threads); the full run above: 0.0643 s, 13.4× lfilter, 0.99×
-the floor (before: 0.126 s, 7.8×). Its samples equal the scalar kernel's bit for bit (both spell
-out the step's two FMAs). For three outputs the transposed stores to three arrays made the
-vector kernel 0.5–0.9× the scalar one, which is kept for them (0.19–0.21 s, unchanged).
+(1.6–2.1× in alternating runs, 2 threads); in three runs of this benchmark 0.064–0.071 s,
+12.4–13.4× lfilter, 0.98–1.0× the floor (before: 0.126 s, 7.8×). Its samples equal the scalar
+kernel's bit for bit (both spell out the step's two FMAs). For three outputs the transposed
+stores to three arrays made the vector kernel 0.5–0.9× the scalar one; with the prefetch it ran
+at 0.6–1.5× of it in alternating runs on 64 × 100 × 20,000 (median 0.8–1.2×), not a robust gain,
+so the scalar kernel is kept for them (0.19–0.24 s, unchanged).
 
 Sizes: 64 × 100 × 20,000 (1 GB per float64 array, about 8 GB in all; the batch is cut where the
 machine has less free memory, and the row says so); quick: 4 × 100 × 5,000. Part of
