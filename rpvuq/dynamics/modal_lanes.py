@@ -10,8 +10,11 @@ transposes are written out as LLVM vector code (a numba ``intrinsic``): per chun
 and per vector of 8 lanes, the 8 rows' next 8 load samples are read (one 64-byte load per row)
 and transposed in registers (three rounds of 8 shuffles) into 8 vectors, one per step, that
 feed 8 steps of the recursion with the 8 lanes' state in registers; the 8 displacement vectors
-are transposed back and written to the 8 rows (one 64-byte store per row). ``_VECTORS`` vectors
-of lanes run side by side, so that their dependency chains overlap.
+are transposed back and written to the 8 rows (one 64-byte store per row). Each chunk also
+prefetches its rows ``_PREFETCH`` samples ahead: 8 rows streamed at once per thread are more
+than the hardware prefetcher follows well (without it the kernel gained 1.1-1.4x over the
+scalar one at scale instead of 1.6-2.1x). ``_VECTORS`` vectors of lanes can run side by side
+(overlapping their dependency chains: fewer cycles in cache, but no faster from memory).
 
 Arithmetic. Each step is the one of the scalar kernel in :mod:`rpvuq.dynamics.modal`, with its
 two fused multiply-adds spelled out (:func:`fma`) so that both kernels round alike by
@@ -32,7 +35,7 @@ from numba.extending import intrinsic
 __all__ = ["GROUP", "fma", "lane_kernel"]
 
 _WIDTH = 8  # doubles per SIMD vector (AVX-512; LLVM splits it on narrower machines)
-_VECTORS = 1  # vectors of lanes advanced side by side (2: fewer cycles in cache, as fast at scale)
+_VECTORS = 1  # vectors of lanes advanced side by side
 _PREFETCH = 256  # samples ahead along each load row that are prefetched (software prefetch)
 #: Lanes per task of :func:`lane_kernel`; the lanes of a last, shorter group are left to the
 #: scalar kernel.
