@@ -438,7 +438,7 @@ def test_q_alone_equals_the_full_result_bit_for_bit(nt, n_batch):
     """The vector kernel (q alone) rounds as the scalar kernel (all outputs): the two fused
     multiply-adds of a step are spelled out in both, so the samples are identical; 6 modes
     give 6, 18 and 24 lanes (no whole group of 8; two and a rest of 2; three), and nt covers
-    no chunk, whole chunks of 8 steps and remainders of 1-7 steps."""
+    no chunk, whole chunks of 8 steps and remainders of 1, 2 and 7 steps."""
     rng = np.random.default_rng(nt + 100 * n_batch)
     omega = np.r_[0.0, rng.uniform(0.0, 4000.0, 5)]
     zeta = rng.uniform(0.0, 0.99, 6)
