@@ -65,6 +65,13 @@ ends and one min of the differences, its dof checks by dtype kind and min (18–
 alternating timeit runs), and ``deflection_rows`` without the two ``np.clip`` calls (on the line
 xi is in [0, 1] by construction; bitwise equal on 2,000 random lines): 34–54 -> 31–46 µs.
 
+Timing rule (2026-12-20). The first row of the suite (α = 0.25, 1e-3) came out at 0.25 ms in a
+quiet full run against 0.15 ms for the same setting timed later: the minimum of 30 runs of a
+quarter of a millisecond (8 ms of samples) right after the start of the process is taken with
+cold caches and clocks. Each setting of either tool is now timed over at least
+``TIMING_SECONDS`` (0.1 s) of runs, the minimum taken: rpvuq at α = 0.25, 1e-3 0.150–0.155 ms,
+66× OpenSees (9.9–10.3 ms) in two consecutive ``--only moving_force`` runs at load 1.0.
+
 Part of ``experiments/benchmarks/run.py``; ``--only moving_force`` runs it alone.
 """
 
@@ -318,8 +325,14 @@ def refine(runner, start_step: float, target: float, reference: float, **kwargs)
     raise RuntimeError(f"{runner.__name__} stalls at a DAF error of {err:.2e} > {target}")
 
 
-def best_time(runner, repeat: int, **kwargs) -> float:
-    return min(runner(**kwargs)[0] for _ in range(repeat))
+def best_time(runner, repeat: int, min_seconds: float = 0.0, **kwargs) -> float:
+    """The least of at least ``repeat`` timed runs, repeated until they add up to
+    ``min_seconds`` (a run of a fraction of a millisecond right after another benchmark's
+    set-up is slowed by cold caches and clocks: a longer sample steadies the minimum)."""
+    times = [runner(**kwargs)[0] for _ in range(repeat)]
+    while sum(times) < min_seconds:
+        times.append(runner(**kwargs)[0])
+    return min(times)
 
 
 def import_opensees():
@@ -351,6 +364,11 @@ def import_opensees():
         return ops
 
 
+#: Least total time of the timed runs of one setting [s] (rpvuq: a few hundred runs; OpenSees:
+#: at least ten of its fastest settings, three of its slowest), the same rule for both tools.
+TIMING_SECONDS = 0.1
+
+
 def cheapest_rpvuq(start_step, target, ref, repeat, **common):
     """(seconds, DAF error, dt, elements, modes) of the fastest rpvuq setting meeting ``target``
     (SETTINGS in order, each refined in dt; stops once a finer setting is slower)."""
@@ -361,7 +379,7 @@ def cheapest_rpvuq(start_step, target, ref, repeat, **common):
             dt, _, err = refine(rpvuq_run, start_step, target, ref, **setting)
         except RuntimeError:
             continue
-        t = best_time(rpvuq_run, repeat, time_step=dt, **setting)
+        t = best_time(rpvuq_run, repeat, TIMING_SECONDS, time_step=dt, **setting)
         if best is None or t < best[0]:
             best = (t, err, dt, elements, modes)
         else:
@@ -438,7 +456,14 @@ def run(quick: bool) -> list:
                     )
                 except RuntimeError:
                     continue
-                t_o = best_time(opensees_run, repeat, time_step=dt_o, elements=elements, **common)
+                t_o = best_time(
+                    opensees_run,
+                    repeat,
+                    TIMING_SECONDS,
+                    time_step=dt_o,
+                    elements=elements,
+                    **common,
+                )
                 if best is None or t_o < best[3]:
                     best = (elements, dt_o, err_o, t_o)
                 else:
