@@ -58,6 +58,6 @@ def run(quick: bool) -> list:
             estimate="(8 P d + 8 P) bytes at copy bandwidth",
             target=">= 1000x, equal to 1e-12",
             met=ratio >= 1000 and diff <= 1e-12,
-            note=f"max |difference| {diff:.1e}",
+            note=f"max abs. difference {diff:.1e}",
         )
     ]
