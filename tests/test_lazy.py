@@ -2,8 +2,8 @@
 
 The kernel packages load their public names on first use; every name a package lists must
 resolve to the object of the submodule that holds it. ``rpvuq check`` must not import the
-libraries only a run needs (xarray and pandas, scipy.signal, numba; for a beam case also
-scipy.interpolate and scipy.optimize): checked in a fresh interpreter, by module names, not by
+libraries only a run needs (xarray and pandas, scipy.signal, numba, scipy.interpolate for the
+rails' splines; for a beam case also scipy.optimize): checked in a fresh interpreter, by module names, not by
 time (the times are the start-up benchmark's, ``experiments/benchmarks/startup.py``).
 """
 
@@ -101,4 +101,5 @@ def test_check_of_a_launch_case_imports_no_run_library():
         "except SystemExit as e:\n    assert not e.code\n"
     )
     assert "rpvuq.vsi.launch_coupling.problem" in loaded  # the check built the VSI problem
-    assert not loaded & set(RUN_ONLY)
+    # the measured rails are read and checked, not fitted (no scipy.interpolate)
+    assert not loaded & {*RUN_ONLY, "scipy.interpolate"}

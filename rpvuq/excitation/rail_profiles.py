@@ -232,7 +232,9 @@ class SplineProfile:
     x: np.ndarray
     z: np.ndarray
     smoothing: object = "gcv"
-    _spline: object = field(init=False, repr=False)
+    # (spline, R', R'', R and R' at the ends), fitted when first evaluated: reading and
+    # checking a rail file (``rpvuq check``) does not need the fit nor scipy.interpolate
+    _fit: tuple | None = field(default=None, init=False, repr=False)
 
     def __post_init__(self):
         x = np.array(self.x, dtype=float).ravel()
@@ -245,15 +247,9 @@ class SplineProfile:
             raise ConfigError("SplineProfile: x and z must be finite")
         if np.any(np.diff(x) <= 0):
             raise ConfigError("SplineProfile.x is not accepted: it must be strictly increasing")
-        from scipy.interpolate import CubicSpline, make_smoothing_spline
-
         sm = self.smoothing
         if isinstance(sm, str):
-            if sm == "gcv":
-                spl = make_smoothing_spline(x, z)
-            elif sm == "none":
-                spl = CubicSpline(x, z, bc_type="not-a-knot")
-            else:
+            if sm not in ("gcv", "none"):
                 raise ConfigError(
                     f"smoothing = {sm!r} is not accepted; accepted: 'gcv', 'none' or a cut-off "
                     "wavelength > 0 [m]"
@@ -262,32 +258,42 @@ class SplineProfile:
             lam_s = float(sm)
             if not (np.isfinite(lam_s) and lam_s > 0):
                 raise ConfigError(f"smoothing = {sm!r} [m] is not accepted; accepted: > 0")
-            dx = (x[-1] - x[0]) / (x.size - 1)
-            spl = make_smoothing_spline(x, z, lam=(lam_s / (2 * np.pi)) ** 4 / dx)
         for a in (x, z):
             a.setflags(write=False)
         object.__setattr__(self, "x", x)
         object.__setattr__(self, "z", z)
-        object.__setattr__(self, "_spline", spl)
-        d1 = spl.derivative(1)
-        d2 = spl.derivative(2)
-        object.__setattr__(self, "_d1", d1)
-        object.__setattr__(self, "_d2", d2)
-        ends = np.array([x[0], x[-1]])
-        object.__setattr__(self, "_end_r", spl(ends))
-        object.__setattr__(self, "_end_s", d1(ends))
+
+    def _fitted(self):
+        """The spline of the smoothing rule, its derivatives and the end values."""
+        if self._fit is None:
+            from scipy.interpolate import CubicSpline, make_smoothing_spline
+
+            x, z, sm = self.x, self.z, self.smoothing
+            if isinstance(sm, str) and sm == "gcv":
+                spl = make_smoothing_spline(x, z)
+            elif isinstance(sm, str):  # "none"
+                spl = CubicSpline(x, z, bc_type="not-a-knot")
+            else:
+                dx = (x[-1] - x[0]) / (x.size - 1)
+                spl = make_smoothing_spline(x, z, lam=(float(sm) / (2 * np.pi)) ** 4 / dx)
+            d1 = spl.derivative(1)
+            ends = np.array([x[0], x[-1]])
+            fit = (spl, d1, spl.derivative(2), spl(ends), d1(ends))
+            object.__setattr__(self, "_fit", fit)
+        return self._fit
 
     def evaluate(self, x):
         """R [m], R' [-], R'' [1/m] at ``x`` [m] (any shape); tangent continuation outside."""
         x = _as_positions(x)
+        spline, d1, d2, end_r, end_s = self._fitted()
         x0, x1 = self.x[0], self.x[-1]
         xc = np.clip(x, x0, x1)
-        r = self._spline(xc)
-        r1 = self._d1(xc)
-        r2 = self._d2(xc)
+        r = spline(xc)
+        r1 = d1(xc)
+        r2 = d2(xc)
         below, above = x < x0, x > x1
-        r = np.where(below, self._end_r[0] + self._end_s[0] * (x - x0), r)
-        r = np.where(above, self._end_r[1] + self._end_s[1] * (x - x1), r)
+        r = np.where(below, end_r[0] + end_s[0] * (x - x0), r)
+        r = np.where(above, end_r[1] + end_s[1] * (x - x1), r)
         r2 = np.where(below | above, 0.0, r2)
         return np.asarray(r, dtype=float), np.asarray(r1, dtype=float), np.asarray(r2, float)
 

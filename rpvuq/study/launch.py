@@ -345,7 +345,8 @@ def check_launch(case) -> None:
     vehicle, launcher = launch_bodies(case)
     motion, vsi_duration, run_length, start = launch_motion_and_run(case, vehicle)
     if any(s in case.sources.names for s in VSI_SOURCES):
-        launch_problem_of_case(case, bodies=(vehicle, launcher))  # modes and the accuracy rule
+        # the modes and the accuracy rule; the rails read and checked, not fitted
+        launch_problem_of_case(case, bodies=(vehicle, launcher), sample_rails=False)
     else:
         launch_rails(case)
     profile = _thrust_profile(case, motion, vehicle, run_length, start)
@@ -428,11 +429,13 @@ _LAUNCHER_MODAL_KEYS = (
 )
 
 
-def launch_problem_of_case(case, scenario=None, *, bodies=None, memo=None):
+def launch_problem_of_case(case, scenario=None, *, bodies=None, memo=None, sample_rails=True):
     """The :class:`~rpvuq.vsi.launch_coupling.LaunchProblem` of a case (``scenario`` overrides
     ``contact.scenario``; ``bodies``: the (vehicle, launcher) of :func:`launch_bodies` if built
     already; ``memo``: a :class:`~rpvuq.study.launch_setup.StageMemo` to take the modal models
-    from), and its duration [s]."""
+    from), and its duration [s]. ``sample_rails=False`` (what ``rpvuq check`` needs): the rails
+    are read and checked but the problem is sampled on smooth rails (measured rails are then
+    not fitted: no input check depends on their values)."""
     require_launch_case(case)
     memo = memo or StageMemo(case)
     vehicle_body, launcher_body = launch_bodies(case, memo=memo) if bodies is None else bodies
@@ -457,11 +460,12 @@ def launch_problem_of_case(case, scenario=None, *, bodies=None, memo=None):
     # the last sample at or before the front wheels reach the launcher's end (none leaves it)
     n_steps = max(1, math.floor(duration / solver.time_step + 1e-9))
     with case_keys(_SOLVER_KEYS):
+        rails = launch_rails(case)
         problem = lc.launch_problem(
             veh,
             lau,
             motion,
-            launch_rails(case),
+            rails if sample_rails else None,
             time_step=solver.time_step,
             n_steps=n_steps,
             inertia=load,

@@ -403,3 +403,15 @@ def test_invalid_inputs_raise(tmp_path):
         SplineProfile(np.arange(10.0)[::-1], np.zeros(10))
     with pytest.raises(ConfigError, match="rails"):
         RailSet({"middle": SplineProfile(np.arange(10.0), np.zeros(10))})
+
+
+@pytest.mark.parametrize(
+    ("smoothing", "message"),
+    [("bogus", "'gcv', 'none' or a cut-off"), (-0.1, "accepted: > 0"), (float("nan"), "> 0")],
+)
+def test_a_bad_smoothing_rule_is_refused_when_the_profile_is_made(smoothing, message):
+    """The spline is fitted when first evaluated (a checked rail file is not fitted), but its
+    rule is checked at once."""
+    x = np.linspace(0.0, 1.0, 8)
+    with pytest.raises(ConfigError, match=message):
+        SplineProfile(x, np.sin(x), smoothing=smoothing)
