@@ -27,6 +27,14 @@ loads the models, computes the retained modes of both bodies for the time-step r
 with GCV, ~15 %) and solves the thrust scale for the exit velocity (Brent on an RK4 run, ~20 %;
 the probes now integrate only to the run's end, 0.45 -> 0.23 s). The note of that row gives the
 split measured in the same run; ``rpvuq check --fast`` (the file alone) takes about 0.4 s.
+
+After the full run of 02:06 UTC the check stopped fitting the measured rails (a rail file is
+read and checked; :class:`~rpvuq.excitation.rail_profiles.SplineProfile` fits its spline at the
+first evaluation, and the check's VSI problem is sampled on smooth rails): no scipy.interpolate
+and no six smoothing splines. Alternating runs at 02:20 UTC (the host slower than in the full
+run: the beam case's check 0.64 s there against 0.40 s), medians of 5–6: the reference launch's
+check 1.57 s before that change, 1.42 s after, 2.98 s at the start of the day's work (commit
+5331e9b); the beam case's 0.97 -> 0.64 s.
 """
 
 import os
