@@ -244,10 +244,12 @@ def test_mac_of_mass_orthonormal_modes_is_the_identity(synthetic):
     np.testing.assert_allclose(mac, np.eye(4), atol=1e-10)
 
 
+# normal numbers only: a subnormal entry times the scale is rounded to a few bits (5e-324 * 0.5
+# is 0: a column that vanishes has MAC 0), so scaling is not exact there (hypothesis found it)
 @settings(max_examples=30, deadline=None)
 @given(
-    a=arrays(float, (6, 3), elements=st.floats(-10, 10)),
-    b=arrays(float, (6, 2), elements=st.floats(-10, 10)),
+    a=arrays(float, (6, 3), elements=st.floats(-10, 10, allow_subnormal=False)),
+    b=arrays(float, (6, 2), elements=st.floats(-10, 10, allow_subnormal=False)),
     scale=st.floats(0.1, 10.0),
 )
 @example(  # found by hypothesis: squares of 1e-160 underflow unless the columns are scaled
