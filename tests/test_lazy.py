@@ -2,9 +2,10 @@
 
 The kernel packages load their public names on first use; every name a package lists must
 resolve to the object of the submodule that holds it. ``rpvuq check`` must not import the
-libraries only a run needs (xarray and pandas, scipy.signal, numba, scipy.interpolate for the
-rails' splines; for a beam case also scipy.optimize): checked in a fresh interpreter, by module names, not by
-time (the times are the start-up benchmark's, ``experiments/benchmarks/startup.py``).
+libraries only a run needs: xarray and pandas, scipy.signal, numba, scipy.interpolate (the
+rails' splines) and scipy.optimize (with scipy.special and scipy.spatial). Checked in a fresh
+interpreter, by module names, not by time (the times are the start-up benchmark's,
+``experiments/benchmarks/startup.py``).
 """
 
 import importlib
@@ -81,7 +82,7 @@ def _modules_after(code: str) -> set[str]:
     return set(out.stdout.split())
 
 
-RUN_ONLY = ("xarray", "pandas", "scipy.signal", "numba")
+RUN_ONLY = ("xarray", "pandas", "scipy.signal", "numba", "scipy.interpolate", "scipy.optimize")
 
 
 def test_check_of_a_beam_case_imports_no_run_library():
@@ -91,7 +92,7 @@ def test_check_of_a_beam_case_imports_no_run_library():
         "except SystemExit as e:\n    assert not e.code\n"
     )
     assert "rpvuq.study.beam" in loaded  # the check did run
-    assert not loaded & {*RUN_ONLY, "scipy.interpolate", "scipy.optimize"}
+    assert not loaded & set(RUN_ONLY)
 
 
 def test_check_of_a_launch_case_imports_no_run_library():
@@ -101,5 +102,6 @@ def test_check_of_a_launch_case_imports_no_run_library():
         "except SystemExit as e:\n    assert not e.code\n"
     )
     assert "rpvuq.vsi.launch_coupling.problem" in loaded  # the check built the VSI problem
-    # the measured rails are read and checked, not fitted (no scipy.interpolate)
-    assert not loaded & {*RUN_ONLY, "scipy.interpolate"}
+    # the measured rails are read and checked, not fitted (no scipy.interpolate); the thrust
+    # scale is found without scipy.optimize
+    assert not loaded & set(RUN_ONLY)

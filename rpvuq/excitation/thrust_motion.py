@@ -141,6 +141,7 @@ class ThrustProfile:
         *,
         thrust: ThrustCurve | None = None,
         scale_bracket=(0.2, 5.0),
+        least: bool = False,
         **kwargs,
     ) -> "ThrustProfile":
         """The profile whose thrust scale makes it reach ``exit_velocity`` after ``run_length``.
@@ -155,6 +156,10 @@ class ThrustProfile:
             The (unscaled) thrust curve (default: bundled).
         scale_bracket : (float, float)
             Bracket of the thrust scale searched [-].
+        least : bool
+            Below the least exit velocity any scale reaches: refuse (False, default) or give
+            that least scale's profile (True; see
+            :func:`~rpvuq.excitation.thrust_scale.thrust_scale_for_exit`).
         **kwargs
             Any other :class:`ThrustProfile` parameter except ``thrust_scale``.
 
@@ -176,7 +181,7 @@ class ThrustProfile:
         if thrust is not None:
             base["thrust"] = thrust
         scale = thrust_scale_for_exit(
-            exit_velocity, run_length, scale_bracket=scale_bracket, motion=cls, **base
+            exit_velocity, run_length, scale_bracket=scale_bracket, least=least, motion=cls, **base
         )
         return cls(**base, thrust_scale=scale, run_length=float(run_length))
 

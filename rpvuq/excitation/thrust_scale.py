@@ -30,6 +30,7 @@ def thrust_scale_for_exit(
     *,
     motion,
     scale_bracket=(0.2, 5.0),
+    least: bool = False,
     **parameters,
 ) -> float:
     """The thrust scale ``s`` [-] at which the motion reaches ``exit_velocity`` after
@@ -47,6 +48,11 @@ def thrust_scale_for_exit(
         The motion class, e.g. :class:`~rpvuq.excitation.thrust_motion.ThrustProfile` (a frozen
         dataclass with ``thrust_scale`` and ``run_length`` fields and ``speed_after(run)``;
         :meth:`ThrustProfile.for_exit` passes itself).
+    least : bool
+        What to do with an exit velocity below the least any scale reaches (the scale that just
+        breaks the pin already exits faster): False (default) refuse it; True give that least
+        scale (a profile that exits faster than asked: for a constant-acceleration launch,
+        whose clock takes only the pin break and the burn from the thrust-driven profile).
     **parameters
         Its other parameters (``thrust``, ``mass``, ``pin_strength``, ...), not
         ``thrust_scale`` or ``run_length``.
@@ -64,6 +70,8 @@ def thrust_scale_for_exit(
     """
     exit_velocity = real("exit_velocity", exit_velocity, lo=0.0, lo_open=True)
     run_length = real("run_length", run_length, lo=0.0, lo_open=True)
+    if not isinstance(least, bool):
+        raise ConfigError(f"least = {least!r} is not accepted: expected True or False")
     for name in ("thrust_scale", "run_length"):
         if name in parameters:
             raise ConfigError(f"{name} is set by thrust_scale_for_exit; do not pass it")
@@ -102,7 +110,10 @@ def thrust_scale_for_exit(
     if abs(safe(scale)) > 1e-10 * exit_velocity:
         # the sign change is a jump: the exit speed leaps from "not reached" (the pin holds, or
         # the vehicle stops short) to a finite speed at this scale; none in between is reached
-        leap = min(e for e in errors.values() if e > 0) + exit_velocity
+        leap_scale, leap_error = min((s, e) for s, e in errors.items() if e > 0)
+        if least:
+            return leap_scale
+        leap = leap_error + exit_velocity
         raise ConfigError(
             f"exit_velocity = {exit_velocity:g} m/s is not reached by any thrust scale after "
             f"run_length = {run_length:g} m: at thrust_scale = {scale:.6g}, where the shear pin "

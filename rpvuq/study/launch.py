@@ -597,7 +597,10 @@ def run_launch(case, *, scenario=None) -> "xr.Dataset":
 
 
 def _thrust_profile(case, motion, vehicle_body, run_length, start):
-    """The thrust-driven profile of the case (the VSI motion itself for ``thrust``)."""
+    """The thrust-driven profile of the case (the VSI motion itself for ``thrust``). With a
+    constant acceleration it only times the clock (ignition to pin break, the burn) and the
+    transients: an exit velocity below the least the thrust curve reaches (the scale that just
+    breaks the pin already exits faster) takes that least scale."""
     if isinstance(motion, ThrustProfile):
         return motion
     pin = case.sources.initial_transient
@@ -608,6 +611,7 @@ def _thrust_profile(case, motion, vehicle_body, run_length, start):
         mass=vehicle_body.total_mass(),
         pin_strength=pin.pin_strength,
         static_friction=pin.static_friction,
+        least=True,
     )
 
 

@@ -57,6 +57,12 @@ def test_an_exit_velocity_below_the_pin_break_leap_is_refused_naming_the_least_r
     assert 25.0 < least < 40.0
     profile = ThrustProfile.for_exit(least + 0.1, 14.4)
     assert profile.exit_velocity == pytest.approx(least + 0.1, rel=1e-10)
+    # least=True (a constant-acceleration launch's clock): the least scale's profile instead
+    assert ThrustProfile.for_exit(25.0, 14.4, least=True).exit_velocity == pytest.approx(
+        least, rel=1e-3
+    )
+    with pytest.raises(ConfigError, match="least = 'yes' is not accepted"):
+        ThrustProfile.for_exit(25.0, 14.4, least="yes")
 
 
 # --- bracketed_root --------------------------------------------------------------------------

@@ -257,6 +257,21 @@ def test_time_step_accuracy_rule_is_checked_naming_the_key():
     assert lc.accurate_time_step(veh, None, 40.0, None) == np.inf
 
 
+def test_an_exit_velocity_below_the_thrust_curves_least_is_refused_only_when_thrust_driven():
+    """With the toy vehicle's mass no thrust scale exits below a least speed (the scale that just
+    breaks the pin already exits faster). A thrust-driven run there is refused, naming
+    exit_velocity; a constant-acceleration run takes the thrust-driven profile only for its
+    clock (ignition to pin break, the burn) and is checked and run at the speed asked."""
+    slow = {"exit_velocity": 10.0}
+    with pytest.raises(ConfigError, match="exit_velocity = 10 m/s is not reached by any thrust"):
+        check_case(_case(motion={"profile": "thrust", **slow}))
+    case = _case(motion=slow)
+    check_case(case)
+    ds = launch.run_launch(case)
+    # the vehicle's velocity at the last sample of the run: the exit velocity asked
+    assert float(_run(ds)["v"].max()) == pytest.approx(10.0, rel=1e-3)
+
+
 def test_reference_time_step_passes_the_stability_and_accuracy_checks(monkeypatch):
     """The bundled reference launch (experiments/launch/reference.toml, 0.25 ms): the frozen
     one-step map's spectral radius is 1 to round-off (measured 1 + 3e-10) and the accuracy
