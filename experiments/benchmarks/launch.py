@@ -84,7 +84,9 @@ initial_transient 0.04, release 0.21, engine 0.03, rocket_exhaust 0.38.
 - Release (0.21 s): the brake phase's ``solve_ivp`` with a Python right-hand side (9,100 calls,
   0.18 s, ``rpvuq.excitation.release_brake``); the free RPV's modes 0.04 s; its modal sums are
   vectorised. Thrust profile (0.2–0.37 s): ``brentq`` on the thrust scale, 13 integrations of
-  the motion with 739,000 Python calls of the acceleration (``thrust_motion._integrate``).
+  the motion with 739,000 Python calls of the acceleration (``thrust_motion._integrate``);
+  since then (2026-12-20) the probes integrate only to the run's end and the root is found by
+  ``thrust_scale.bracketed_root`` (11–19 evaluations, as brentq): 0.09–0.11 s.
 
 Changed (the exhaust stage): the from-rest pair integrals over the pairs j ≤ k only (every term
 is symmetric; j < k counted twice), contracted as matrix products, built from each mode's

@@ -24,7 +24,7 @@ by the check; its own work 0.37 s), because of what it does: issue 17
 requires that what ``check`` passes ``run`` does not refuse for input reasons, so the check
 loads the models, computes the retained modes of both bodies for the time-step rule (dense
 ``eigh``, ~40 % of the check), smooths the measured rails (scipy's ``make_smoothing_spline``
-with GCV, ~15 %) and solves the thrust scale for the exit velocity (Brent on an RK4 run, ~20 %;
+with GCV, ~15 %) and solves the thrust scale for the exit velocity (a root on RK4 runs, ~20 %;
 the probes now integrate only to the run's end, 0.45 -> 0.23 s). The note of that row gives the
 split measured in the same run; ``rpvuq check --fast`` (the file alone) takes about 0.4 s.
 
@@ -35,6 +35,12 @@ and no six smoothing splines. Alternating runs at 02:20 UTC (the host slower tha
 run: the beam case's check 0.64 s there against 0.40 s), medians of 5–6: the reference launch's
 check 1.57 s before that change, 1.42 s after, 2.98 s at the start of the day's work (commit
 5331e9b); the beam case's 0.97 -> 0.64 s.
+
+Then the thrust scale's root stopped using ``scipy.optimize.brentq``: importing scipy.optimize
+loads scipy.special, scipy.fft and scipy.spatial, which nothing else in the check needs
+(``rpvuq.excitation.thrust_scale.bracketed_root``, a bracketed regula falsi, takes as many
+evaluations). Alternating runs with a bisection stand-in for brentq (02:25 UTC): 1.39 -> 1.09 s
+medians of 6.
 """
 
 import os
