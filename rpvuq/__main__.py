@@ -2,9 +2,9 @@
 
 import sys
 
-from rpvuq.cli import main
+from rpvuq.cli import console
 
 __all__: list[str] = []
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(console())

@@ -22,6 +22,7 @@ print one line ``rpvuq: error: ...`` on stderr, without a traceback.
 
 import argparse
 import contextlib
+import gc
 import itertools
 import logging
 import signal
@@ -44,7 +45,7 @@ from rpvuq.files import read_text
 # that `rpvuq check` and `rpvuq --help` start without loading the solvers.
 
 
-__all__ = ["EXIT_BAD_INPUT", "EXIT_ERROR", "EXIT_NOT_CONVERGED", "EXIT_OK", "main"]
+__all__ = ["EXIT_BAD_INPUT", "EXIT_ERROR", "EXIT_NOT_CONVERGED", "EXIT_OK", "console", "main"]
 
 EXIT_OK = 0
 EXIT_ERROR = 1
@@ -531,6 +532,19 @@ def _parser() -> argparse.ArgumentParser:
 
     add_report_command(commands)
     return parser
+
+
+def console() -> int:
+    """The ``rpvuq`` console script and ``python -m rpvuq``: :func:`main` on ``sys.argv``.
+
+    The objects a command built are then left to the process's exit (``gc.freeze``): the
+    interpreter's last garbage collection over them took about 0.1 s of a launch case's
+    ``rpvuq check`` (alternating runs, 2026-12-20); every file is closed and every temporary
+    removed before :func:`main` returns. Not done by :func:`main` itself, which a program may
+    call many times."""
+    code = main()
+    gc.freeze()
+    return code
 
 
 def main(argv: Sequence[str] | None = None) -> int:
