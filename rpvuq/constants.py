@@ -9,6 +9,7 @@ __all__ = [  # noqa: RUF022 (grouped)
     "LAUNCHER_LENGTH",
     "RAILS",
     "RAIL_TYPES",
+    "MAX_RAIL_UNEVENNESS",
     "SENSORS",
     "SIDES",
     "SOURCES",
@@ -31,6 +32,9 @@ GRAVITY = 9.80665
 
 #: Length of the launcher's rails [m]: the bundled launcher carries its rails on x in [0, 16].
 LAUNCHER_LENGTH = 16.0
+
+#: Largest rail unevenness |R| [m] accepted from a rail file or the sine rails' amplitude.
+MAX_RAIL_UNEVENNESS = 0.1
 
 #: The launcher's two sides (y > 0 is port).
 SIDES = ("port", "starboard")

@@ -36,7 +36,13 @@ def lazy_exports(package: str, exports: dict[str, tuple[str, ...]]):
                 if exc.name != f"{package}.{name}":
                     raise
                 raise AttributeError(f"module {package!r} has no attribute {name!r}") from None
-        value = getattr(importlib.import_module(f"{package}.{owner[name]}"), name)
+        try:
+            module = importlib.import_module(f"{package}.{owner[name]}")
+        except AttributeError as exc:
+            # an AttributeError raised inside the submodule's import would otherwise read as
+            # "no such name" here, hiding its traceback
+            raise ImportError(f"importing {package}.{owner[name]} for {name!r} failed") from exc
+        value = getattr(module, name)
         setattr(importlib.import_module(package), name, value)
         return value
 

@@ -105,3 +105,23 @@ def test_check_of_a_launch_case_imports_no_run_library():
     # the measured rails are read and checked, not fitted (no scipy.interpolate); the thrust
     # scale is found without scipy.optimize
     assert not loaded & set(RUN_ONLY)
+
+
+def test_an_error_inside_a_submodule_import_is_not_read_as_a_missing_name(tmp_path, monkeypatch):
+    """An AttributeError raised while a lazily named submodule is imported surfaces as an
+    ImportError chained to it (not as "cannot import name", which would hide its traceback)."""
+    package = tmp_path / "lazyprobe"
+    package.mkdir()
+    (package / "__init__.py").write_text(
+        "from rpvuq.lazy import lazy_exports\n"
+        "__getattr__, __dir__, __all__ = lazy_exports(__name__, {'broken': ('Thing',)})\n"
+    )
+    (package / "broken.py").write_text("import math\nThing = math.no_such_function\n")
+    monkeypatch.syspath_prepend(str(tmp_path))
+    import lazyprobe
+
+    with pytest.raises(
+        ImportError, match=r"importing lazyprobe\.broken for 'Thing' failed"
+    ) as info:
+        lazyprobe.Thing  # noqa: B018
+    assert isinstance(info.value.__cause__, AttributeError)

@@ -57,7 +57,7 @@ from types import MappingProxyType
 
 import numpy as np
 
-from rpvuq.constants import RAILS
+from rpvuq.constants import MAX_RAIL_UNEVENNESS, RAILS
 from rpvuq.errors import ConfigError, show_value
 from rpvuq.files import read_text
 from rpvuq.paths import data_path
@@ -459,7 +459,8 @@ class RailSet:
     profiles : Mapping[str, profile]
         Rail name -> profile with ``evaluate(x) -> (R, R_x, R_xx)``.
     x_range : tuple of float
-        Stations the profiles were measured or generated over [m] (e.g. (0, 16)); outside,
+        Stations the profiles were measured or generated over [m] (e.g. (0, 16); read from a
+        file, where every rail has samples: the intersection of their sampled ranges); outside,
         grid and measured profiles continue along their end tangent (R'' = 0), exact
         trigonometric series continue as themselves (periodic with the FFT period).
     kind : str
@@ -621,6 +622,7 @@ def _load_cached(path: str, mtime_ns: int, smoothing, rails):
     x, z = read_rail_csv(path)
     chosen = rails if rails is not None else tuple(z)
     profiles = {}
+    lo, hi = x[0], x[-1]
     for r in chosen:
         if r not in z:
             raise ConfigError(f"rail {r!r} is not in {path}; it holds {tuple(z)}")
@@ -630,10 +632,16 @@ def _load_cached(path: str, mtime_ns: int, smoothing, rails):
                 f"{path}: rail {r!r} has {int(ok.sum())} valid samples; accepted: >= 5 (empty or "
                 "nan cells are missing samples)"
             )
+        largest = float(np.max(np.abs(z[r][ok])))
+        if largest > MAX_RAIL_UNEVENNESS:
+            raise ConfigError(
+                f"{path}: rail {r!r}: |R| up to {largest:.6g} m; accepted: |R| <= "
+                f"{MAX_RAIL_UNEVENNESS:g} m (rail unevenness)"
+            )
         profiles[r] = SplineProfile(x[ok], z[r][ok], smoothing=smoothing)
-    return RailSet(
-        profiles, x_range=(x[0], x[-1]), kind="measured", description=f"read from {path}"
-    )
+        # the set covers where every rail has samples (past its last one a rail is flat)
+        lo, hi = max(lo, x[ok][0]), min(hi, x[ok][-1])
+    return RailSet(profiles, x_range=(lo, hi), kind="measured", description=f"read from {path}")
 
 
 def load_rail_set(path=None, *, smoothing=0.12, rails: Sequence[str] | None = None) -> RailSet:

@@ -52,7 +52,8 @@ def thrust_scale_for_exit(
         What to do with an exit velocity below the least any scale reaches (the scale that just
         breaks the pin already exits faster): False (default) refuse it; True give that least
         scale (a profile that exits faster than asked: for a constant-acceleration launch,
-        whose clock takes only the pin break and the burn from the thrust-driven profile).
+        whose clock takes only the pin break and the burn from the thrust-driven profile; the
+        bracket's low end if that already exits too fast).
     **parameters
         Its other parameters (``thrust``, ``mass``, ``pin_strength``, ...), not
         ``thrust_scale`` or ``run_length``.
@@ -100,6 +101,8 @@ def thrust_scale_for_exit(
         return errors[scale]
 
     f_lo, f_hi = safe(lo), safe(hi)
+    if least and f_lo > 0:  # the bracket's least scale already exits faster than asked
+        return lo
     if not (f_lo < 0 < f_hi):
         raise ConfigError(
             f"no thrust scale in scale_bracket = ({lo:g}, {hi:g}) reaches exit_velocity = "
@@ -132,9 +135,9 @@ def bracketed_root(f, a, b, fa=None, fb=None, *, xtol=1e-14, rtol=_RTOL, maxiter
     positive), so that the bracket closes from both sides (superlinear convergence, order about
     1.7) instead of creeping from one. Once the iterate has converged to the tolerance, a step of
     the tolerance into the bracket closes it from the other side; a bracket that has not halved
-    in two steps is bisected, so that it shrinks at least as fast as by bisection (a sign
-    change at a jump of ``f`` is found too). The root stays bracketed throughout, as with
-    Brent's method.
+    in three steps is bisected, so that it at least halves every three steps (at worst a third
+    of the pace of bisection: a sign change at a jump of ``f`` is found too). The root stays bracketed
+    throughout, as with Brent's method.
 
     Parameters
     ----------
@@ -172,15 +175,15 @@ def bracketed_root(f, a, b, fa=None, fb=None, *, xtol=1e-14, rtol=_RTOL, maxiter
             f"f({a:g}) = {fa:g} and f({b:g}) = {fb:g} have the same sign: no bracketed root"
         )
     # b: the last point evaluated; a: the other end of the bracket
-    widths = [abs(b - a)] * 3
+    widths = []  # the bracket's width at the start of each step
     for _ in range(maxiter):
         tol = xtol + rtol * abs(b)
         width = abs(b - a)
         if width <= tol:
             return b
         c = b - fb * (b - a) / (fb - fa)
-        if width > 0.5 * widths[-3]:
-            # the bracket did not halve in the last two steps (a jump, or a bracket closing
+        if len(widths) >= 3 and width > 0.5 * widths[-3]:
+            # the bracket did not halve in the last three steps (a jump, or a bracket closing
             # from one side only): bisect, so that it never shrinks slower than bisection
             c = 0.5 * (a + b)
         elif not min(a, b) < c < max(a, b) or abs(c - b) < tol:

@@ -291,7 +291,7 @@ def test_csv_rail_with_too_few_samples_and_bom(tmp_path):
     p = tmp_path / "few.csv"
     p.write_text(
         "x [m],port_top [m],port_side [m]\n"
-        + "\n".join(f"{i},{i},{i if i < 3 else ''}" for i in range(8))
+        + "\n".join(f"{i},{i * 1e-3},{i * 1e-3 if i < 3 else ''}" for i in range(8))
         + "\n"
     )
     with pytest.raises(ConfigError, match=r"few\.csv: rail 'port_side' has 3 valid samples.*>= 5"):
@@ -415,3 +415,25 @@ def test_a_bad_smoothing_rule_is_refused_when_the_profile_is_made(smoothing, mes
     x = np.linspace(0.0, 1.0, 8)
     with pytest.raises(ConfigError, match=message):
         SplineProfile(x, np.sin(x), smoothing=smoothing)
+
+
+def test_a_rail_file_with_an_absurd_value_or_a_short_rail_is_refused_or_narrowed(tmp_path):
+    """What rpvuq check reads without fitting must be what a run can use: a cell beyond the
+    physical bound of rail unevenness (0.1 m) is refused naming the file and rail (it passed
+    check and overflowed the run's spline before); a rail sampled over part of the file
+    narrows the set's x_range to where every rail has samples (the launch's coverage check
+    then refuses it, where it used to be flat past its last sample without a word)."""
+    from rpvuq.excitation import load_rail_set, read_rail_csv, write_rail_csv
+
+    x, z = read_rail_csv(DEFAULT_RAIL_FILE)
+    huge = dict(z)
+    huge["port_top"] = z["port_top"].copy()
+    huge["port_top"][100] = 1e306
+    write_rail_csv(tmp_path / "huge.csv", x, huge)
+    with pytest.raises(ConfigError, match=r"huge\.csv: rail 'port_top': \|R\| up to 1e\+306 m"):
+        load_rail_set(tmp_path / "huge.csv")
+    short = dict(z)
+    short["port_top"] = np.where(x <= 8.0, z["port_top"], np.nan)
+    write_rail_csv(tmp_path / "short.csv", x, short)
+    assert load_rail_set(tmp_path / "short.csv").x_range == (x[0], x[x <= 8.0][-1])
+    assert load_rail_set(DEFAULT_RAIL_FILE).x_range == (x[0], x[-1])

@@ -79,7 +79,7 @@ def test_bracketed_root_finds_the_sign_change(root, kind, width, where):
     """Against the known root of increasing functions (smooth, nearly flat far from the root,
     exponential, and a jump), with the bracket anywhere around it: the result lies within the
     tolerance (xtol + rtol |x|, plus the one rounding of the bracket's ends) of the root, in
-    no more evaluations than bisection would need plus a few."""
+    no more than three times the evaluations bisection needs (the guard's bound)."""
     f = {
         "cubic": lambda x: (x - root) ** 3 + (x - root),
         "tanh": lambda x: np.tanh(3.0 * (x - root)),
@@ -97,7 +97,7 @@ def test_bracketed_root_finds_the_sign_change(root, kind, width, where):
     x = bracketed_root(counted, a, b, xtol=xtol)
     tol = xtol + 4 * np.finfo(float).eps * abs(x) + 4 * np.spacing(max(abs(a), abs(b)))
     assert abs(x - root) <= tol
-    assert len(calls) <= 2 + 2 * (np.log2(width / xtol) + 4)
+    assert len(calls) <= 2 + 3 * (np.log2(width / xtol) + 4)  # halves at least every 3 steps
 
 
 def test_bracketed_root_agrees_with_brentq_in_as_few_evaluations():
