@@ -136,8 +136,8 @@ def bracketed_root(f, a, b, fa=None, fb=None, *, xtol=1e-14, rtol=_RTOL, maxiter
     1.7) instead of creeping from one. Once the iterate has converged to the tolerance, a step of
     the tolerance into the bracket closes it from the other side; a bracket that has not halved
     in three steps is bisected, so that it at least halves every three steps (at worst a third
-    of the pace of bisection: a sign change at a jump of ``f`` is found too). The root stays bracketed
-    throughout, as with Brent's method.
+    of the pace of bisection: a sign change at a jump of ``f`` is found too). The root stays
+    bracketed throughout, as with Brent's method.
 
     Parameters
     ----------
