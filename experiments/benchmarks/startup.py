@@ -16,7 +16,8 @@ scipy.interpolate (the unevenness spline) are imported where they are used, and 
 layer (xarray and pandas, the sources' kernels, :mod:`rpvuq.study.launch_setup`) where a launch
 is run: ``import rpvuq.cli`` 0.6 -> 0.19 s, the beam case's check 0.7-0.9 -> 0.57 s,
 the reference launch's 1.5-1.7 -> 1.2-1.6 s (one BLAS thread, the machine shared with other
-work; in the quiet full run of 02:06 UTC 0.15, 0.40 and 1.11 s). ``tests/test_lazy.py`` keeps xarray, pandas, scipy.signal and numba out of both checks.
+work; in the quiet full run of 02:06 UTC 0.15, 0.40 and 1.11 s). ``tests/test_lazy.py``
+keeps xarray, pandas, scipy.signal and numba out of both checks.
 
 A launch case's check stays above the 1 s target (1.11 s quiet: imports 0.7 s, mostly scipy's
 ``interpolate``, which loads ``optimize`` and ``special``, ``linalg`` and ``sparse``, all used
