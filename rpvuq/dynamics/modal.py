@@ -445,6 +445,8 @@ def _numba_kernel(parallel: bool):
     if parallel not in _NUMBA_KERNELS:
         from numba import njit, prange
 
+        # (numba's cache of this kernel watches this file only: after editing fma in
+        # modal_lanes, clear rpvuq/dynamics/__pycache__/modal.*.nb[ic])
         from rpvuq.dynamics.modal_lanes import fma
 
         tasks = prange if parallel else range
@@ -592,44 +594,45 @@ def _run_numba(force, coef, damp, stiff, q0, qd0, q, qd, qdd):
     near the memory's pace already; transposed stores of three outputs were slower)."""
     n_batch, m, nt = force.shape
     n_lanes = n_batch * m
+
+    def lanes(arr):  # (n_lanes, nt) view of a (batch, m, nt) array
+        return None if arr is None else arr.reshape(n_lanes, nt)
+
+    f, q, qd, qdd = lanes(force), lanes(q), lanes(qd), lanes(qdd)
+    q0, qd0 = q0.reshape(-1), qd0.reshape(-1)
     split = 0
     if q is not None and qd is None and qdd is None:
         from rpvuq.dynamics.modal_lanes import GROUP, lane_kernel
 
         split = n_lanes - n_lanes % GROUP
     if split:
-        _launch(
-            lambda par: lane_kernel(par)(
-                force.reshape(n_lanes, nt)[:split],
-                coef,
-                q0.reshape(-1)[:split],
-                qd0.reshape(-1)[:split],
-                q.reshape(n_lanes, nt)[:split],
-            ),
-            split * nt,
-        )
+        head = (f[:split], coef, q0[:split], qd0[:split], q[:split])
+        _launch(lambda par: lane_kernel(par)(*head), split * nt)
     if split < n_lanes:
-        # the scalar kernel takes lane i's mode as i % m: hand it whole samples, from the one
-        # that holds the first lane left over (the lanes before it, redone, get the same values)
-        first = split // m
+        # the scalar kernel takes lane i of what it is given as mode i % m: lane split + i is
+        # mode (split + i) % m, so the mode columns are rolled by split % m for the lanes left
+        r = split % m
+
+        def rolled(a):
+            return np.roll(a, -r, axis=-1) if r else a
 
         def tail(a):
-            return None if a is None else a[first:]
+            return None if a is None else a[split:]
 
         _launch(
             lambda par: _run_kernel(
                 _numba_kernel(par),
-                force[first:],
-                coef,
-                damp,
-                stiff,
-                q0[first:],
-                qd0[first:],
+                f[split:],
+                rolled(coef),
+                rolled(damp),
+                rolled(stiff),
+                q0[split:],
+                qd0[split:],
                 tail(q),
                 tail(qd),
                 tail(qdd),
             ),
-            (n_batch - first) * m * nt,
+            (n_lanes - split) * nt,
         )
 
 
@@ -648,22 +651,22 @@ def _launch(call, lane_steps):
 
 
 def _run_kernel(kernel, force, coef, damp, stiff, q0, qd0, q, qd, qdd):
-    n_batch, m, nt = force.shape
+    """The scalar kernel on (lanes, nt) arrays (an output not wanted: None)."""
     dummy = np.empty((1, 1))
 
-    def flat(arr):
-        return dummy if arr is None else arr.reshape(n_batch * m, nt)
+    def given(arr):
+        return dummy if arr is None else arr
 
     kernel(
-        force.reshape(n_batch * m, nt),
+        force,
         coef,
         damp,
         stiff,
-        q0.reshape(-1),
-        qd0.reshape(-1),
-        flat(q),
-        flat(qd),
-        flat(qdd),
+        q0,
+        qd0,
+        given(q),
+        given(qd),
+        given(qdd),
         q is not None,
         qd is not None,
         qdd is not None,
