@@ -8,9 +8,10 @@ command needs is what it imports: ``rpvuq check`` of a case does not pay for the
 spectral libraries it never calls.
 """
 
+import functools
 import importlib
 
-__all__ = ["lazy_exports"]
+__all__ = ["compiled", "lazy_exports"]
 
 
 def lazy_exports(package: str, exports: dict[str, tuple[str, ...]]):
@@ -50,3 +51,16 @@ def lazy_exports(package: str, exports: dict[str, tuple[str, ...]]):
         return sorted(set(vars(importlib.import_module(package))) | set(public))
 
     return __getattr__, __dir__, public
+
+
+@functools.cache
+def compiled(*functions):
+    """The numba-compiled (``njit(cache=True)``) versions of ``functions``, compiled on the first
+    call for them and kept (numba imported here: a module with compiled kernels does not pay
+    for numba until one is used); None where numba cannot be imported (a pure-numpy path then
+    serves)."""
+    try:
+        from numba import njit
+    except ImportError:  # pragma: no cover - numba is a dependency
+        return None
+    return tuple(njit(cache=True)(f) for f in functions)

@@ -125,3 +125,17 @@ def test_an_error_inside_a_submodule_import_is_not_read_as_a_missing_name(tmp_pa
     ) as info:
         lazyprobe.Thing  # noqa: B018
     assert isinstance(info.value.__cause__, AttributeError)
+
+
+def _cube(x):
+    return x * x * x
+
+
+def test_compiled_kernels_are_built_once_and_compute_as_the_python_function():
+    """``compiled`` returns the same numba dispatchers on every call (built once per set of
+    functions), and they give the Python function's value (exact for this integer cube)."""
+    from rpvuq.lazy import compiled
+
+    first = compiled(_cube)
+    assert compiled(_cube) is first
+    assert first[0](7) == _cube(7) == 343

@@ -60,16 +60,16 @@ class _NumpyPaths:
         import rpvuq.vsi.launch_coupling.shape_rows as shape_rows
         import rpvuq.vsi.launch_coupling.stepping as stepping
 
-        self._saved = (stepping.compiled_available, shape_rows._KERNELS)
+        self._saved = (stepping.compiled_available, shape_rows._kernels)
         stepping.compiled_available = lambda: False
-        shape_rows._KERNELS = False
+        shape_rows._kernels = lambda: None
         return self
 
     def __exit__(self, *exc):
         import rpvuq.vsi.launch_coupling.shape_rows as shape_rows
         import rpvuq.vsi.launch_coupling.stepping as stepping
 
-        stepping.compiled_available, shape_rows._KERNELS = self._saved
+        stepping.compiled_available, shape_rows._kernels = self._saved
 
 
 def _timed(fn):

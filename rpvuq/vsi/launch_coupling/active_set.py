@@ -23,9 +23,9 @@ The pure-numpy path, one step at a time, is
 
 import numpy as np
 
-__all__ = ["compiled_available", "rail_window"]
+from rpvuq.lazy import compiled
 
-_KERNEL = None
+__all__ = ["compiled_available", "rail_window"]
 
 
 def compiled_available() -> bool:
@@ -34,16 +34,9 @@ def compiled_available() -> bool:
 
 
 def _kernel():
-    """The compiled window kernel (numba imported here, lazily); None without numba."""
-    global _KERNEL
-    if _KERNEL is None:
-        try:
-            from numba import njit
-        except ImportError:  # pragma: no cover - numba is a dependency
-            _KERNEL = False
-            return None
-        _KERNEL = njit(cache=True)(_rail_kernel)
-    return _KERNEL or None
+    """The compiled window kernel (numba imported on first use); None without numba."""
+    kernels = compiled(_rail_kernel)
+    return kernels and kernels[0]
 
 
 def _rail_kernel(

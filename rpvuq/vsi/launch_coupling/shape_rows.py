@@ -15,22 +15,14 @@ numba the same products by ``einsum``; both agree to round-off
 
 import numpy as np
 
-__all__ = ["deflection_terms", "modal_wheel_force"]
+from rpvuq.lazy import compiled
 
-_KERNELS = None
+__all__ = ["deflection_terms", "modal_wheel_force"]
 
 
 def _kernels():
-    """The compiled kernels (numba imported here, lazily); None without numba."""
-    global _KERNELS
-    if _KERNELS is None:
-        try:
-            from numba import njit
-        except ImportError:  # pragma: no cover - numba is a dependency
-            _KERNELS = False
-            return None
-        _KERNELS = (njit(cache=True)(_terms_kernel), njit(cache=True)(_force_kernel))
-    return _KERNELS or None
+    """The compiled kernels (numba imported on first use); None without numba."""
+    return compiled(_terms_kernel, _force_kernel)
 
 
 def _terms_kernel(psi, psi_x, psi_xx, j0, q_t, qd_t, qdd_t, out):
