@@ -45,6 +45,7 @@ from rpvuq.constants import (
     DEFAULT_UPSTOP_CLEARANCE,
     LAUNCHER_LENGTH,
     MASS_RATIO_RANGE,
+    MAX_RAIL_UNEVENNESS,
     SCENARIOS,
     UPSTOP_CLEARANCE_RANGE,
     UPSTOP_PRELOAD_RANGE,
@@ -466,7 +467,7 @@ _RAIL_KIND_KEYS = {
     },
     "smooth": {},
     "sine": {
-        "amplitude": (Real(0.0, 0.1, unit="m"), 1e-3),
+        "amplitude": (Real(0.0, MAX_RAIL_UNEVENNESS, unit="m"), 1e-3),
         "wavelength": (Real(0.01, 100.0, unit="m"), 1.3),
         "mirror": (Bool(), False),
     },
