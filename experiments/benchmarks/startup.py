@@ -117,7 +117,7 @@ WATCHED = (
 #: The work of a launch case's check, by the function that does it (cProfile's cumulative time).
 CHECK_WORK = {
     "modal_analysis": "eigen-solves (time-step rule)",
-    "make_smoothing_spline": "measured rails smoothed",
+    "read_rail_csv": "rail files read and checked",
     "thrust_scale_for_exit": "thrust scale for the exit velocity",
 }
 
